@@ -1,0 +1,69 @@
+// Pressure, heat and wear coupled to the mechanics on the Runge–Kutta path (MODEL.md
+// "Contact pressure, wear and temperature"). The mechanics integrator knows nothing of Bessel
+// modes: it integrates (Δφ, v) plus the coupling's extra states z and asks the coupling for p.
+#pragma once
+
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "tribomc/model/effects.hpp"
+#include "tribomc/model/params.hpp"
+#include "tribomc/solver/options.hpp"
+
+namespace tribomc::solver {
+
+/// One coupling per sample; not shared between threads.
+class Coupling {
+public:
+    virtual ~Coupling() = default;
+
+    /// Number of extra ODE states integrated by the RK path beside (Δφ, v).
+    virtual int size() const = 0;
+    /// Initial extra states (length size()).
+    virtual void initial(double* z) const = 0;
+
+    /// The contact expression e = h_U(τ) − u^w + 2∫θ r dr at time t, given the extra states and the
+    /// sliding factor g = Ψ(v)·|ω1 − v| (heat flux per unit pressure; 0 in stick). The contact
+    /// pressure is p = max(e, 0). A coupling whose thermal part depends on the current flux
+    /// Q = g·p (a quasi-static tail) solves that algebraic relation exactly and returns the e
+    /// that is consistent with it (so that p = e whenever e > 0).
+    virtual double contact(double t, const double* z, double g) const = 0;
+
+    /// dz/dt at time t, with the pressure p (already clamped), the sliding factor g and the sliding
+    /// speed s = |ω1 − v| (Archard: du^w/dτ = k^w·s·p).
+    virtual void rhs(double t, const double* z, double g, double p, double s, double* dz) const = 0;
+
+    /// Surface temperature θ(1,t) (0 with heat off).
+    virtual double theta(double t, const double* z, double g, double p) const = 0;
+    /// Wear u^w (0 with wear off).
+    virtual double wear(const double* z) const = 0;
+
+    /// Called once per accepted step [t0, t1] (steps end at every event) with the heat flux
+    /// on the step as a function of τ from the dense output. A coupling may keep state outside
+    /// the ODE (e.g. fast modes advanced by exact exponential integration) and update it here;
+    /// contact() and theta() may then use it. Default: nothing.
+    virtual void accept_step(double /*t0*/, double /*t1*/, const std::function<double(double)>& /*Q*/,
+                             const double* /*z1*/) {}
+    /// Largest stable/accurate step the coupling allows (e.g. 3/λ of the fastest ODE mode), or +inf.
+    virtual double max_step() const;
+    /// Kinks of the coupling's inputs in time (load-table breakpoints): the RK path stops there.
+    virtual std::vector<double> breakpoints() const { return {}; }
+    /// Heat modes in use (for work counters).
+    virtual int modes() const { return 0; }
+    /// Extra work done by the coupling (e.g. exponential mode updates), added to rhs_evals.
+    virtual long work() const { return 0; }
+};
+
+/// The coupling the effects call for: load history only (no extra state), + wear (u^w),
+/// + heat (modal, PDE or direct, options.heat). Throws ConfigError for invalid heat options;
+/// never for a sample.
+std::unique_ptr<Coupling> make_coupling(const model::Params& p, const model::Effects& e,
+                                        const SolverOptions& o);
+
+/// The heat-aware coupling (heat on, wear on or off); implemented by the heat module.
+std::unique_ptr<Coupling> make_heat_coupling(const model::Params& p, const model::Effects& e,
+                                             const SolverOptions& o);
+
+}  // namespace tribomc::solver

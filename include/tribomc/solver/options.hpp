@@ -1,0 +1,71 @@
+// Solver, classification and output options: plain structs with in-class defaults
+// (scene keys [solver], [classify], [outputs]; DESIGN.md). Each field says what it does.
+#pragma once
+
+#include <map>
+#include <string>
+#include <vector>
+
+namespace tribomc::solver {
+
+enum class MechanicsPath {
+    Auto,        // closed form where p is constant (step load, heat and wear off), else RK
+    ClosedForm,  // force the closed-form path (an error when p is not constant)
+    RK           // force the Runge–Kutta path (DOP853 with dense output)
+};
+
+enum class HeatMethod { Modal, PDE, Direct };
+enum class HeatTail { None, QuasiStatic, Memory };
+
+struct SolverOptions {
+    /// End of the time horizon τ_end (> 0).
+    double horizon = 100.0;
+    /// Which mechanics integrator to use (scene key solver.path = "auto" | "closed_form" | "rk").
+    MechanicsPath path = MechanicsPath::Auto;
+    /// Relative and absolute local error tolerances of the RK path (DOP853). Event times are then
+    /// located on the dense output to round-off; the closed-form path ignores them.
+    double rtol = 1e-10;
+    double atol = 1e-12;
+    /// Largest RK step (also caps a closed-form segment, bounding growth of round-off).
+    double h_max = 1.0;
+    /// Heat method and its accuracy knobs (issue 3): number of modes M, tail correction for modes
+    /// beyond M, radial points of the PDE method.
+    HeatMethod heat = HeatMethod::Modal;
+    int modes = 60;
+    HeatTail tail = HeatTail::Memory;
+    int pde_points = 48;
+    /// Caps that end a sample as `failed` instead of hanging.
+    long max_events = 2'000'000;     // events per sample
+    double max_event_rate = 1e7;     // events per unit τ, averaged over windows of length 1
+    long max_steps = 50'000'000;     // integrator steps per sample
+    /// Rebound speed below which an impact sequence at a stop is treated as a geometric
+    /// accumulation (chatter): the remaining infinitely many impacts are summed in closed form
+    /// (to second order in the rebound speed) and the bush rests at the stop from the limit time.
+    /// Results do not depend on it beyond round-off as long as it is small (≤ 1e-4).
+    double chatter_speed = 1e-6;
+};
+
+struct ClassifyOptions {
+    /// Length (in τ) of the settling window at the end of the horizon; 0 means 30 % of the horizon.
+    double window = 0.0;
+    /// Relative tolerance for successive periods (and impact velocities) to agree.
+    double rtol = 1e-3;
+};
+
+struct OutputOptions {
+    /// Output grid for series: explicit times, or a uniform grid start..stop with `points` points.
+    std::vector<double> times;
+    double grid_start = 0.0, grid_stop = 0.0;
+    int grid_points = 0;
+    /// Series to record on the grid: any of "phi", "v", "p", "theta", "wear".
+    std::vector<std::string> series;
+    /// Store per-sample event logs in ensemble files.
+    bool events = false;
+    /// Exceedance levels per scalar (outputs.exceed = { theta_max = 1.5 }).
+    std::map<std::string, std::vector<double>> exceed;
+
+    /// The output grid (times, or the uniform grid), sorted; empty when none is requested.
+    std::vector<double> grid() const;
+};
+
+}  // namespace tribomc::solver
