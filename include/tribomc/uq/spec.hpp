@@ -25,19 +25,23 @@ struct DistributionSpec {
 
 enum class DesignKind { MC, LHS, Sobol, Saltelli, Morris, Grid };
 
+/// A sampling design ([design]); what each field means per kind is documented in uq/design.hpp.
 struct DesignSpec {
     DesignKind kind = DesignKind::MC;
     long samples = 1024;     // base samples N (saltelli: N base rows → N(d+2) runs; grid: from points)
     std::uint64_t seed = 1;
-    int replicates = 1;      // randomised QMC: independent scrambles
+    int replicates = 1;      // randomised QMC: independent scrambles (lhs, sobol, saltelli)
     int levels = 4;          // morris
     int trajectories = 10;   // morris
     std::vector<int> points; // grid: points per input (one or two inputs)
+    std::vector<std::string> inputs;    // grid: the inputs swept (default: the first points.size())
+    DesignKind base = DesignKind::Sobol; // saltelli: the 2d-dimensional base, Sobol or MC
 };
 
 struct CorrelationSpec {
     std::vector<std::string> inputs;
     std::vector<std::vector<double>> rank;  // target rank-correlation matrix (Iman–Conover)
+    long block = 1024;                      // rows per Iman–Conover block (uq/correlation.hpp)
 };
 
 struct TargetSpec {
