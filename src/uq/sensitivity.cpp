@@ -203,6 +203,26 @@ std::vector<MorrisTrajectory> morris_trajectories(MatrixView points, std::span<c
     return out;
 }
 
+std::vector<MorrisTrajectory> morris_trajectories(std::span<const double> outputs, std::span<const int> inputs,
+                                                  std::span<const double> deltas, int d) {
+    if (d < 1) throw std::invalid_argument("morris_trajectories: d must be >= 1");
+    const auto k = static_cast<std::size_t>(d) + 1;
+    if (inputs.size() != outputs.size() || deltas.size() != outputs.size() || outputs.size() % k != 0)
+        throw std::invalid_argument("morris_trajectories: outputs, inputs and deltas need T(d + 1) = T·" +
+                                    std::to_string(k) + " entries each");
+    std::vector<MorrisTrajectory> out(outputs.size() / k);
+    for (std::size_t t = 0; t < out.size(); ++t) {
+        MorrisTrajectory& tr = out[t];
+        tr.outputs.assign(outputs.begin() + static_cast<std::ptrdiff_t>(t * k),
+                          outputs.begin() + static_cast<std::ptrdiff_t>((t + 1) * k));
+        for (std::size_t s = 1; s < k; ++s) {
+            tr.changed.push_back(inputs[t * k + s]);
+            tr.delta.push_back(deltas[t * k + s]);
+        }
+    }
+    return out;
+}
+
 MorrisIndices morris(std::span<const MorrisTrajectory> trajectories, int d) {
     if (d < 1) throw std::invalid_argument("morris: d must be >= 1");
     const auto ud = static_cast<std::size_t>(d);

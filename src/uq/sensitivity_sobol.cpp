@@ -173,4 +173,76 @@ SobolIndices sobol_saltelli(std::span<const double> fA, std::span<const double> 
     return out;
 }
 
+namespace {
+// Split an interleaved N × (d + 2) block into f(A), f(B), f(A_B).
+void split_rows(std::span<const double> y, std::size_t d, std::vector<double>& fA, std::vector<double>& fB,
+                std::vector<double>& fAB) {
+    const std::size_t N = y.size() / (d + 2);
+    fA.resize(N);
+    fB.resize(N);
+    fAB.resize(N * d);
+    for (std::size_t j = 0; j < N; ++j) {
+        const double* r = y.data() + j * (d + 2);
+        fA[j] = r[0];
+        fB[j] = r[1];
+        std::copy(r + 2, r + 2 + d, fAB.begin() + static_cast<std::ptrdiff_t>(j * d));
+    }
+}
+}  // namespace
+
+SobolIndices sobol_saltelli_rows(std::span<const double> y, int d, const SobolOptions& options) {
+    if (d < 1 || y.size() % (static_cast<std::size_t>(d) + 2) != 0)
+        throw std::invalid_argument("sobol_saltelli_rows: " + std::to_string(y.size()) +
+                                    " outputs is not N(d + 2) for d = " + std::to_string(d));
+    std::vector<double> fA, fB, fAB;
+    split_rows(y, static_cast<std::size_t>(d), fA, fB, fAB);
+    return sobol_saltelli(fA, fB, MatrixView{fAB, static_cast<std::size_t>(d)}, options);
+}
+
+SobolIndices sobol_saltelli_replicates(std::span<const double> y, int d, int replicates, double level) {
+    check_ci_level(level);
+    if (d < 1 || replicates < 1 || y.size() % (static_cast<std::size_t>(replicates) * (static_cast<std::size_t>(d) + 2)) != 0)
+        throw std::invalid_argument("sobol_saltelli_replicates: " + std::to_string(y.size()) +
+                                    " outputs is not R·N(d + 2) for R = " + std::to_string(replicates) +
+                                    ", d = " + std::to_string(d));
+    const std::size_t ud = static_cast<std::size_t>(d);
+    const std::size_t per = y.size() / static_cast<std::size_t>(replicates);
+    std::vector<Moments> m1(ud), mT(ud);
+    Moments mean, var;
+    SobolIndices out;
+    for (int r = 0; r < replicates; ++r) {
+        const SobolIndices s =
+            sobol_saltelli_rows(y.subspan(static_cast<std::size_t>(r) * per, per), d, SobolOptions{0, level, 1});
+        out.n_used += s.n_used;
+        out.n_dropped += s.n_dropped;
+        if (std::isnan(s.variance) || std::isnan(s.S1[0])) continue;  // undefined in this replicate
+        mean.add(s.mean);
+        var.add(s.variance);
+        for (std::size_t i = 0; i < ud; ++i) {
+            m1[i].add(s.S1[i]);
+            mT[i].add(s.ST[i]);
+        }
+    }
+    out.mean = mean.count > 0 ? mean.mean : kNaN;
+    out.variance = var.count > 0 ? var.mean : kNaN;
+    out.S1.assign(ud, kNaN);
+    out.ST.assign(ud, kNaN);
+    out.S1_se.assign(ud, kNaN);
+    out.ST_se.assign(ud, kNaN);
+    out.S1_ci.assign(ud, Interval{});
+    out.ST_ci.assign(ud, Interval{});
+    out.negative_significant.assign(ud, 0);
+    for (std::size_t i = 0; i < ud; ++i) {
+        if (m1[i].count == 0) continue;
+        out.S1[i] = m1[i].mean;
+        out.ST[i] = mT[i].mean;
+        out.S1_se[i] = m1[i].standard_error();
+        out.ST_se[i] = mT[i].standard_error();
+        out.S1_ci[i] = mean_ci(m1[i], level);
+        out.ST_ci[i] = mean_ci(mT[i], level);
+        out.negative_significant[i] = out.S1_ci[i].hi < 0.0 ? 1 : 0;
+    }
+    return out;
+}
+
 }  // namespace tribomc::uq

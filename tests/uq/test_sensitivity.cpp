@@ -222,3 +222,23 @@ TEST_CASE("Ranking uses ST, else mu*, else |PRCC|, NaN last", "[sensitivity][ran
     CHECK(order_by_score(std::vector<double>{1, 2, 2, NAN, 0}) == std::vector<int>{1, 2, 0, 4, 3});
     CHECK_THROWS_AS(rank_inputs(st, std::vector<double>{1, 2}, {}), std::invalid_argument);
 }
+
+TEST_CASE("Morris trajectories from the design's per-row step arrays", "[sensitivity][morris]") {
+    // Two trajectories in d = 2 (rows t·3 + s), y = 3 x1 − x2: step entries at s = 0 are ignored.
+    const std::vector<double> x = {0, 0, 2.0 / 3, 0, 2.0 / 3, 2.0 / 3, 1, 1, 1, 1.0 / 3, 1.0 / 3, 1.0 / 3};
+    std::vector<double> y;
+    for (std::size_t r = 0; r < 6; ++r) y.push_back(3 * x[2 * r] - x[2 * r + 1]);
+    const std::vector<int> inputs = {-1, 0, 1, -1, 1, 0};
+    const std::vector<double> deltas = {0, 2.0 / 3, 2.0 / 3, 0, -2.0 / 3, -2.0 / 3};
+    const auto t = morris_trajectories(y, inputs, deltas, 2);
+    REQUIRE(t.size() == 2);
+    CHECK(t[1].changed == std::vector<int>{1, 0});
+    // The same trajectories as inferred from the points.
+    const auto u = morris_trajectories(MatrixView{x, 2}, y);
+    CHECK(u[1].changed == t[1].changed);
+    CHECK_THAT(u[1].delta[0], WithinAbs(t[1].delta[0], 1e-15));
+    const MorrisIndices m = morris(t, 2);
+    CHECK_THAT(m.mu[0], WithinAbs(3.0, 1e-14));
+    CHECK_THAT(m.mu[1], WithinAbs(-1.0, 1e-14));
+    CHECK_THROWS_AS(morris_trajectories(y, std::span<const int>(inputs).first(5), deltas, 2), std::invalid_argument);
+}

@@ -326,3 +326,65 @@ TEST_CASE("Sobol options and shapes are checked", "[sobol]") {
     CHECK_THROWS_AS(sobol_saltelli(f, std::vector<double>(9, 1.0), MatrixView{fab, 2}), std::invalid_argument);
     CHECK_THROWS_AS(sobol_saltelli(f, f, MatrixView{std::span<const double>(fab).first(19), 2}), std::invalid_argument);
 }
+
+namespace {
+// The saltelli design's row order (uq/design.hpp): per base index j rows A_j, B_j, A_B^0_j, …
+std::vector<double> interleave(const SaltelliRun& r) {
+    std::vector<double> y;
+    for (std::size_t j = 0; j < r.fA.size(); ++j) {
+        y.push_back(r.fA[j]);
+        y.push_back(r.fB[j]);
+        for (std::size_t k = 0; k < r.d; ++k) y.push_back(r.fAB[j * r.d + k]);
+    }
+    return y;
+}
+}  // namespace
+
+TEST_CASE("sobol_saltelli_rows reads the design's interleaved row order", "[sobol]") {
+    const auto run = saltelli_mc(ishigami_model(), 3, 1000, 8, -std::numbers::pi, std::numbers::pi);
+    const std::vector<double> y = interleave(run);
+    const SobolOptions opt{50, 0.95, 4};
+    const SobolIndices a = sobol_saltelli(run.fA, run.fB, run.ab(), opt);
+    const SobolIndices b = sobol_saltelli_rows(y, 3, opt);
+    for (int i = 0; i < 3; ++i) {
+        CHECK(a.S1[i] == b.S1[i]);
+        CHECK(a.ST[i] == b.ST[i]);
+        CHECK(a.S1_ci[i].lo == b.S1_ci[i].lo);
+    }
+    CHECK_THROWS_AS(sobol_saltelli_rows(std::span<const double>(y).first(11), 3), std::invalid_argument);
+}
+
+TEST_CASE("Replicate-based Sobol CIs are the t-intervals of the per-replicate estimates", "[sobol][replicates]") {
+    const int R = 8;
+    const std::size_t N = 2048;
+    std::vector<double> y;
+    std::vector<SobolIndices> each;
+    for (int r = 0; r < R; ++r) {
+        const auto run = saltelli_mc(ishigami_model(), 3, N, 600 + r, -std::numbers::pi, std::numbers::pi);
+        const auto yr = interleave(run);
+        y.insert(y.end(), yr.begin(), yr.end());
+        each.push_back(sobol_saltelli(run.fA, run.fB, run.ab(), SobolOptions{0, 0.95, 1}));
+    }
+    y[5] = NAN;  // base index 0 of replicate 0: dropped there
+    each[0] = sobol_saltelli_rows(std::span<const double>(y).first(N * 5), 3, SobolOptions{0, 0.95, 1});
+    const SobolIndices s = sobol_saltelli_replicates(y, 3, R, 0.95);
+    const auto a = mdl::ishigami_indices(7.0, 0.1);
+    CHECK(s.n_dropped == 1);
+    CHECK(s.n_used == static_cast<std::int64_t>(R * N - 1));
+    for (int i = 0; i < 3; ++i) {
+        Moments m;
+        for (const auto& e : each) m.add(e.S1[i]);
+        CHECK_THAT(s.S1[i], WithinAbs(m.mean, 1e-15));
+        CHECK_THAT(s.S1_se[i], WithinRel(m.standard_error(), 1e-12));
+        const Interval ci = mean_ci(m, 0.95);
+        CHECK(s.S1_ci[i].lo == ci.lo);
+        CHECK(s.S1_ci[i].hi == ci.hi);
+        // Same accuracy as one design of R·N base samples: within 4 standard errors of the analytic value.
+        CHECK(std::fabs(s.S1[i] - a.S1[i]) < 4 * s.S1_se[i]);
+        CHECK(std::fabs(s.ST[i] - a.ST[i]) < 4 * s.ST_se[i]);
+    }
+    const SobolIndices one = sobol_saltelli_replicates(std::span<const double>(y).first(N * 5), 3, 1, 0.95);
+    CHECK(std::isnan(one.S1_ci[0].lo));
+    CHECK(one.S1[0] == each[0].S1[0]);
+    CHECK_THROWS_AS(sobol_saltelli_replicates(y, 3, 3, 0.95), std::invalid_argument);
+}

@@ -112,6 +112,22 @@ struct SobolIndices {
 SobolIndices sobol_saltelli(std::span<const double> fA, std::span<const double> fB, MatrixView fAB,
                             const SobolOptions& options = {});
 
+/// The same, from one output column in the saltelli design's row order (uq/design.hpp): base index
+/// j occupies rows j(d + 2) + 0 (A_j), + 1 (B_j), + 2 + k (A_B^k_j), so y is N × (d + 2) row-major.
+/// std::invalid_argument unless y.size() is a multiple of d + 2.
+SobolIndices sobol_saltelli_rows(std::span<const double> y, int d, const SobolOptions& options = {});
+
+/// Randomised-QMC replicates (DESIGN.md: their CIs come from R independent scrambles, not from a
+/// bootstrap of one design): y holds R replicates one after the other, each in the row order of
+/// sobol_saltelli_rows. Each replicate is estimated alone (no bootstrap); the result is the mean of
+/// the R estimates, S1_se/ST_se their standard error s/√R, the CIs mean ± t_{R−1,(1+level)/2}·s/√R
+/// and negative_significant from that S1 interval. mean and variance are averages over replicates;
+/// n_used and n_dropped are sums; bootstrap = 0. Replicates with undefined indices (V = 0) are left
+/// out. Needs replicates ≥ 2 for intervals (R = 1 gives the plain estimate, NaN intervals).
+/// Throws ConfigError("sensitivity.level") for a bad level; std::invalid_argument when y.size() is
+/// not R·N·(d + 2) or replicates < 1.
+SobolIndices sobol_saltelli_replicates(std::span<const double> y, int d, int replicates, double level);
+
 // ---------------------------------------------------------------------------------------------
 // Morris elementary effects
 // ---------------------------------------------------------------------------------------------
@@ -136,6 +152,13 @@ MorrisTrajectory morris_trajectory(MatrixView points, std::span<const double> ou
 /// Split a design stored row by row (trajectory t occupies rows t(d + 1) … t(d + 1) + d of points,
 /// d = points.cols; outputs has one value per row) into trajectories.
 std::vector<MorrisTrajectory> morris_trajectories(MatrixView points, std::span<const double> outputs);
+
+/// From per-row arrays in the morris design's row order (uq/design.hpp MorrisStep): row
+/// t(d + 1) + s holds outputs[row]; for s ≥ 1, inputs[row] is the input that step s changed and
+/// deltas[row] its signed change ±Δ in unit-cube units (step 0's entries are ignored).
+/// std::invalid_argument when the three arrays differ in length or it is not a multiple of d + 1.
+std::vector<MorrisTrajectory> morris_trajectories(std::span<const double> outputs, std::span<const int> inputs,
+                                                  std::span<const double> deltas, int d);
 
 /// Morris statistics per input: mu (mean EE), mu_star (mean |EE|, Campolongo et al. 2007) and sigma
 /// (sample standard deviation of EE, denominator n − 1; NaN for n < 2), over every step that moved
