@@ -66,7 +66,7 @@ include_directories(${RANDOM123_INCLUDE_DIR})  # Random123 Philox (header-only)
 tribomc_room(model fmt::fmt)
 tribomc_room(solver tribomc_model GSL::gsl Eigen3::Eigen)
 tribomc_room(uq tribomc_model GSL::gsl Eigen3::Eigen)
-tribomc_room(io tribomc_solver tribomc_uq tomlplusplus::tomlplusplus)
+tribomc_room(io tribomc_solver tribomc_uq tomlplusplus::tomlplusplus HDF5::HDF5 MPI::MPI_CXX)  # h5*.cpp: HDF5 helpers (parallel HDF5 includes mpi.h)
 tribomc_room(ensemble tribomc_io tribomc_solver tribomc_uq MPI::MPI_CXX HDF5::HDF5)
 
 file(GLOB _cli_src CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/cli/*.cpp)

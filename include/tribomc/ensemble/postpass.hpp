@@ -1,0 +1,47 @@
+// The post-pass over a finished result file (DESIGN.md "Data flow"): quantiles, histograms,
+// exceedance probabilities and series bands need the data, so they are computed from the file,
+// one column (or one block of series columns) at a time: memory is a few columns, not the file.
+// The columns are shared out among the ranks; each rank returns its /summary entries, which rank 0
+// writes. Statistics come from tribomc::uq (stats.hpp); this file only reads and arranges.
+#pragma once
+
+#include <hdf5.h>
+
+#include <cstdint>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "tribomc/ensemble/result_file.hpp"
+
+namespace tribomc::ensemble {
+
+/// One dataset to write under the file root (e.g. "summary/p_max/quantiles").
+struct SummaryEntry {
+    std::string path;
+    std::vector<hsize_t> shape;    // empty: 1-D of the data's length; {0}: a scalar
+    std::vector<double> d;         // float64 data, or
+    std::vector<std::int64_t> i;   // int64 data when is_int
+    bool is_int = false;
+};
+
+struct PostpassOptions {
+    std::vector<double> quantile_levels;                 // default: uq::default_quantile_levels()
+    std::map<std::string, std::vector<double>> exceed;   // scalar → thresholds (outputs.exceed)
+    double level = 0.95;                                 // CI level (sensitivity.level)
+    std::int64_t block_bytes = 32 << 20;                 // largest series block read at once
+};
+
+/// The post-pass entries of scalar columns `scalars` (indices into layout.scalars) and series
+/// `series` (indices into layout.series), read from the open file `f` (serial, read-only).
+/// Only rows with status 0 count.
+std::vector<SummaryEntry> postpass(hid_t f, const Layout& layout, const std::vector<int>& scalars,
+                                   const std::vector<int>& series, const PostpassOptions& o);
+
+/// Wire format for sending entries to rank 0.
+std::vector<char> pack(const std::vector<SummaryEntry>& e);
+std::vector<SummaryEntry> unpack(const std::vector<char>& buf);
+/// Write entries (replacing datasets that exist).
+void write_entries(hid_t f, const std::vector<SummaryEntry>& e);
+
+}  // namespace tribomc::ensemble

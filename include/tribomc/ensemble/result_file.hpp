@@ -1,0 +1,115 @@
+// The ensemble result file (DESIGN.md "The result file": names are the contract).
+//
+// How it is written safely (DESIGN.md "Writing it safely"), in three phases:
+//  1. create (rank 0 alone, serial sec2 driver, to OUT.tmp then renamed): every dataset of the
+//     contract allocated early with its fill value (status −1, NaN scalars), all root attributes,
+//     /inputs/names. A kill here leaves no OUT at all.
+//  2. rows (every rank, MPI-IO driver): rows are buffered per chunk and written with INDEPENDENT
+//     MPI-IO at their sample indices (ranks do different numbers of writes, so collective calls
+//     would hang). Data first, status last. Only raw data changes (space was allocated in phase 1),
+//     so no metadata is dirty and a SIGKILL leaves a readable file whose finished rows are intact.
+//     Each chunk's rows reach the operating system with pwrite when the chunk ends (this survives a
+//     killed process; H5Fflush/MPI_File_sync are collective and so cannot be called per chunk).
+//  3. finish (rank 0 alone, serial, after every rank closed the parallel file): /samples/reason as
+//     variable-length strings, /summary, root attributes complete, n_ranks, wall_seconds.
+//
+// Why reasons go through a staging dataset: HDF5 1.10 refuses to write variable-length data through
+// an MPI-IO file driver ("Parallel IO does not support writing VL datatypes yet"), collective or not.
+// During phase 2 each reason is stored in /run/reason_text (N fixed-length strings of
+// kReasonLength bytes, NUL-padded; longer reasons are cut at a UTF-8 boundary), and phase 3 copies
+// them into the contract's vlen /samples/reason. A killed file therefore has its finished rows'
+// reasons in /run/reason_text, and a resumed run rebuilds /samples/reason from it.
+#pragma once
+
+#include <mpi.h>
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "tribomc/io/h5.hpp"
+
+namespace tribomc::ensemble {
+
+constexpr std::size_t kReasonLength = 96;
+
+/// The shape of a result file: what its datasets hold.
+struct Layout {
+    std::int64_t n = 0;                  // samples N
+    std::vector<std::string> inputs;     // d input names (/inputs/names)
+    std::vector<std::string> scalars;    // /samples/<scalar> columns, in order
+    std::vector<double> series_tau;      // /series/tau (empty: no series)
+    std::vector<std::string> series;     // /series/<name>, N × T
+    std::int64_t d() const { return static_cast<std::int64_t>(inputs.size()); }
+    std::int64_t T() const { return static_cast<std::int64_t>(series_tau.size()); }
+};
+
+/// Root attributes set at creation (complete = 0, wall_seconds = 0).
+struct FileMeta {
+    std::string scene;   // the scene text as run, with --set applied
+    std::int64_t seed = 0;
+    std::string design;  // e.g. "mc", "sobol"
+    std::int64_t n_ranks = 1;
+};
+
+/// Phase 1: create `path` (serial; call on one rank). Writes to path + ".tmp" and renames.
+void create_result_file(const std::string& path, const Layout& layout, const FileMeta& meta);
+
+/// Read the layout back from an open file.
+Layout read_layout(hid_t file);
+
+/// One chunk of rows [begin, begin + count), buffered in memory before it is written.
+struct RowBlock {
+    std::int64_t begin = 0, count = 0;
+    std::vector<double> inputs;                 // count × d
+    std::vector<std::vector<double>> scalars;   // per scalar column: count
+    std::vector<std::int8_t> status, orbit;     // count
+    std::vector<char> reason;                   // count × kReasonLength
+    std::vector<double> seconds;                // count
+    std::vector<std::vector<double>> series;    // per series: count × T
+    void reset(const Layout& L, std::int64_t begin, std::int64_t capacity);
+    /// Store reason text of local row j (truncated to kReasonLength − 1 bytes at a UTF-8 boundary).
+    void set_reason(std::int64_t j, const std::string& r);
+};
+
+/// Phase 2: the file opened on every rank with the MPI-IO driver. Construct and destroy
+/// collectively (H5Fopen/H5Fclose and the dataset opens are collective in parallel HDF5: every rank
+/// opens and closes the same objects at the same points); write() and the reads are independent.
+class ParallelFile {
+public:
+    ParallelFile(MPI_Comm comm, const std::string& path);
+    ~ParallelFile();
+    const Layout& layout() const { return layout_; }
+    /// Write a block: inputs, scalars, orbit, reason text, timing, series, then status.
+    void write(const RowBlock& b);
+    void read_status(std::int64_t row0, std::int64_t n, std::int8_t* out) const;
+    void read_orbit(std::int64_t row0, std::int64_t n, std::int8_t* out) const;
+    void read_scalar(int column, std::int64_t row0, std::int64_t n, double* out) const;
+    /// Seconds spent inside write() on this rank (the I/O share).
+    double write_seconds() const { return write_seconds_; }
+    /// Collective close (also done by the destructor).
+    void close();
+
+private:
+    io::Handle file_, fapl_, dxpl_;
+    io::Handle inputs_, status_, orbit_, reason_, seconds_;
+    std::vector<io::Handle> scalars_, series_;
+    io::Handle reason_type_, orbit_type_;
+    Layout layout_;
+    double write_seconds_ = 0.0;
+};
+
+/// The HDF5 enum of orbit classes (MODEL.md names, values 0..10 as solver::OrbitClass).
+io::Handle orbit_enum_type();
+
+/// Root attributes of an existing file (for --resume checks and summary).
+struct FileInfo {
+    FileMeta meta;
+    std::int64_t n_samples = 0;
+    bool complete = false;
+    double wall_seconds = 0.0;
+    std::string tribomc_version, git_commit, build_flags;
+};
+FileInfo read_file_info(hid_t file);
+
+}  // namespace tribomc::ensemble

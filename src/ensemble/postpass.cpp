@@ -1,0 +1,192 @@
+#include "tribomc/ensemble/postpass.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <stdexcept>
+
+#include "tribomc/model/errors.hpp"
+#include "tribomc/uq/stats.hpp"
+
+namespace tribomc::ensemble {
+
+namespace {
+constexpr std::int64_t kRowBlock = 1 << 16;  // rows per read of a 1-D column
+
+std::vector<std::int8_t> read_status(hid_t f, std::int64_t n) {
+    io::Handle ds = io::open_dataset(f, "samples/status");
+    std::vector<std::int8_t> s(static_cast<std::size_t>(n));
+    for (std::int64_t r = 0; r < n; r += kRowBlock)
+        io::read_rows(ds, H5T_NATIVE_INT8, r, std::min(kRowBlock, n - r), s.data() + r);
+    return s;
+}
+
+SummaryEntry entry(std::string path, std::vector<double> d, std::vector<hsize_t> shape = {}) {
+    SummaryEntry e;
+    e.path = std::move(path);
+    e.d = std::move(d);
+    e.shape = std::move(shape);
+    return e;
+}
+SummaryEntry ientry(std::string path, std::vector<std::int64_t> i) {
+    SummaryEntry e;
+    e.path = std::move(path);
+    e.i = std::move(i);
+    e.is_int = true;
+    return e;
+}
+}  // namespace
+
+std::vector<SummaryEntry> postpass(hid_t f, const Layout& L, const std::vector<int>& scalars,
+                                   const std::vector<int>& series, const PostpassOptions& o) {
+    std::vector<SummaryEntry> out;
+    if (scalars.empty() && series.empty()) return out;
+    const std::vector<double> levels =
+        o.quantile_levels.empty() ? uq::default_quantile_levels() : o.quantile_levels;
+    const std::int64_t N = L.n;
+    const std::vector<std::int8_t> status = read_status(f, N);
+
+    for (int c : scalars) {
+        const std::string& name = L.scalars[static_cast<std::size_t>(c)];
+        const std::string base = "summary/" + name + "/";
+        io::Handle ds = io::open_dataset(f, "samples/" + name);
+        // Only the ok rows' values: one column of at most N doubles in memory.
+        std::vector<double> v;
+        std::vector<double> buf(static_cast<std::size_t>(std::min(kRowBlock, std::max<std::int64_t>(N, 1))));
+        for (std::int64_t r = 0; r < N; r += kRowBlock) {
+            const std::int64_t n = std::min(kRowBlock, N - r);
+            io::read_rows(ds, H5T_NATIVE_DOUBLE, r, n, buf.data());
+            for (std::int64_t j = 0; j < n; ++j)
+                if (status[static_cast<std::size_t>(r + j)] == 0) v.push_back(buf[static_cast<std::size_t>(j)]);
+        }
+        const std::vector<double> sorted = uq::sorted_without_nan(v);
+        out.push_back(entry(base + "quantile_levels", levels));
+        out.push_back(entry(base + "quantiles", uq::quantiles_sorted(sorted, levels)));
+        const uq::Histogram h = uq::histogram(sorted);
+        out.push_back(entry(base + "histogram_edges", h.edges));
+        out.push_back(ientry(base + "histogram_counts", h.counts));
+        const auto it = o.exceed.find(name);
+        if (it != o.exceed.end()) {
+            for (double t : it->second) {
+                const uq::Exceedance x = uq::exceedance(sorted, t, o.level);
+                const std::string eb = base + "exceed/" + format_number(t) + "/";
+                out.push_back(entry(eb + "probability", {x.probability}, {0}));
+                out.push_back(entry(eb + "ci", {x.ci.lo, x.ci.hi}));
+                out.push_back(ientry(eb + "n", {x.n}));
+                out.push_back(ientry(eb + "exceed", {x.exceed}));
+            }
+        }
+    }
+
+    const std::int64_t T = L.T();
+    for (int s : series) {
+        const std::string& name = L.series[static_cast<std::size_t>(s)];
+        io::Handle ds = io::open_dataset(f, "series/" + name);
+        std::vector<double> mean(static_cast<std::size_t>(T)), sd(static_cast<std::size_t>(T));
+        std::vector<double> q(levels.size() * static_cast<std::size_t>(T));
+        // A block of tb time columns for all N rows: N·tb doubles ≤ block_bytes.
+        const std::int64_t tb = std::clamp<std::int64_t>(o.block_bytes / (8 * std::max<std::int64_t>(N, 1)), 1, T);
+        std::vector<double> blk(static_cast<std::size_t>(N * tb));
+        std::vector<double> col;
+        for (std::int64_t t0 = 0; t0 < T; t0 += tb) {
+            const std::int64_t nt = std::min(tb, T - t0);
+            io::read_block(ds, H5T_NATIVE_DOUBLE, 0, N, t0, nt, blk.data());
+            for (std::int64_t t = 0; t < nt; ++t) {
+                col.clear();
+                for (std::int64_t r = 0; r < N; ++r)
+                    if (status[static_cast<std::size_t>(r)] == 0) col.push_back(blk[static_cast<std::size_t>(r * nt + t)]);
+                const uq::Moments m = uq::moments(col);
+                mean[static_cast<std::size_t>(t0 + t)] = m.count > 0 ? m.mean : NAN;
+                sd[static_cast<std::size_t>(t0 + t)] = m.stddev();
+                const std::vector<double> qs = uq::quantiles(col, levels);
+                for (std::size_t k = 0; k < levels.size(); ++k)
+                    q[k * static_cast<std::size_t>(T) + static_cast<std::size_t>(t0 + t)] = qs[k];
+            }
+        }
+        const std::string base = "summary/series/" + name + "/";
+        out.push_back(entry(base + "mean", mean));
+        out.push_back(entry(base + "std", sd));
+        out.push_back(entry(base + "quantile_levels", levels));
+        out.push_back(entry(base + "quantiles", q, {levels.size(), static_cast<hsize_t>(T)}));
+    }
+    return out;
+}
+
+namespace {
+template <class T>
+void put(std::vector<char>& b, const T& x) {
+    // resize + memcpy rather than insert(): g++ 12 gives a false -Wstringop-overflow for insert.
+    const std::size_t at = b.size();
+    b.resize(at + sizeof(T));
+    std::memcpy(b.data() + at, &x, sizeof(T));
+}
+template <class T>
+T get(const std::vector<char>& b, std::size_t& pos) {
+    if (pos + sizeof(T) > b.size()) throw std::runtime_error("postpass: truncated message");
+    T x;
+    std::memcpy(&x, b.data() + pos, sizeof(T));
+    pos += sizeof(T);
+    return x;
+}
+}  // namespace
+
+std::vector<char> pack(const std::vector<SummaryEntry>& es) {
+    std::vector<char> b;
+    put<std::uint64_t>(b, es.size());
+    for (const auto& e : es) {
+        put<std::uint64_t>(b, e.path.size());
+        const std::size_t at = b.size();
+        b.resize(at + e.path.size());
+        if (!e.path.empty()) std::memcpy(b.data() + at, e.path.data(), e.path.size());
+        put<std::uint8_t>(b, e.is_int ? 1 : 0);
+        put<std::uint64_t>(b, e.shape.size());
+        for (hsize_t s : e.shape) put<std::uint64_t>(b, s);
+        if (e.is_int) {
+            put<std::uint64_t>(b, e.i.size());
+            for (auto x : e.i) put(b, x);
+        } else {
+            put<std::uint64_t>(b, e.d.size());
+            for (auto x : e.d) put(b, x);
+        }
+    }
+    return b;
+}
+
+std::vector<SummaryEntry> unpack(const std::vector<char>& b) {
+    std::size_t pos = 0;
+    std::vector<SummaryEntry> es(get<std::uint64_t>(b, pos));
+    for (auto& e : es) {
+        const auto n = get<std::uint64_t>(b, pos);
+        if (pos + n > b.size()) throw std::runtime_error("postpass: truncated message");
+        e.path.assign(b.data() + pos, n);
+        pos += n;
+        e.is_int = get<std::uint8_t>(b, pos) != 0;
+        e.shape.resize(get<std::uint64_t>(b, pos));
+        for (auto& s : e.shape) s = get<std::uint64_t>(b, pos);
+        const auto m = get<std::uint64_t>(b, pos);
+        if (e.is_int) {
+            e.i.resize(m);
+            for (auto& x : e.i) x = get<std::int64_t>(b, pos);
+        } else {
+            e.d.resize(m);
+            for (auto& x : e.d) x = get<double>(b, pos);
+        }
+    }
+    return es;
+}
+
+void write_entries(hid_t f, const std::vector<SummaryEntry>& es) {
+    for (const auto& e : es) {
+        const bool scalar = e.shape.size() == 1 && e.shape[0] == 0;
+        if (scalar) {
+            if (e.is_int) io::write_scalar(f, e.path, e.i.at(0));
+            else io::write_scalar(f, e.path, e.d.at(0));
+        } else if (e.is_int) {
+            io::write_vector(f, e.path, e.i, e.shape);
+        } else {
+            io::write_vector(f, e.path, e.d, e.shape);
+        }
+    }
+}
+
+}  // namespace tribomc::ensemble

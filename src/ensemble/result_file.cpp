@@ -1,0 +1,198 @@
+#include "tribomc/ensemble/result_file.hpp"
+
+#include <cerrno>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <limits>
+
+#include "tribomc/solver/result.hpp"
+#include "tribomc/version.hpp"
+
+namespace tribomc::ensemble {
+
+using io::check;
+using io::Handle;
+using K = io::Handle::Kind;
+
+io::Handle orbit_enum_type() {
+    Handle t(H5Tenum_create(H5T_NATIVE_INT8), K::Datatype, "H5Tenum_create");
+    for (int i = 0; i < solver::kOrbitClassCount; ++i) {
+        const auto v = static_cast<std::int8_t>(i);
+        check(H5Tenum_insert(t, solver::to_string(static_cast<solver::OrbitClass>(i)), &v), "H5Tenum_insert");
+    }
+    return t;
+}
+
+namespace {
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+// Rows per HDF5 chunk of the N × T series datasets (a few rows: a row write touches one chunk).
+constexpr hsize_t kSeriesChunkRows = 16;
+}  // namespace
+
+void create_result_file(const std::string& path, const Layout& L, const FileMeta& meta) {
+    const std::string tmp = path + ".tmp";
+    {
+        Handle f = io::create_file(tmp);
+        io::write_attr(f, "tribomc_version", std::string(kVersion));
+        io::write_attr(f, "git_commit", std::string(kGitCommit));
+        io::write_attr(f, "build_flags", std::string(kBuildFlags));
+        io::write_attr(f, "scene", meta.scene);
+        io::write_attr(f, "seed", meta.seed);
+        io::write_attr(f, "design", meta.design);
+        io::write_attr(f, "n_samples", L.n);
+        io::write_attr(f, "n_ranks", meta.n_ranks);
+        io::write_attr(f, "complete", std::int64_t{0});
+        io::write_attr(f, "wall_seconds", 0.0);
+
+        const auto N = static_cast<hsize_t>(L.n);
+        io::write_strings(f, "inputs/names", L.inputs);
+        io::write_strings(f, "run/scalars", L.scalars);  // the column order (HDF5 lists names sorted)
+        io::write_strings(f, "run/series", L.series);
+        Handle in = io::create_dataset(f, "inputs/values", H5T_IEEE_F64LE,
+                                       {N, static_cast<hsize_t>(L.inputs.size())}, &kNaN);
+        const std::int8_t st = -1;
+        Handle s = io::create_dataset(f, "samples/status", H5T_STD_I8LE, {N}, &st);
+        Handle vt = io::vlen_string_type();
+        Handle r = io::create_dataset(f, "samples/reason", vt, {N}, nullptr);
+        Handle et = orbit_enum_type();
+        // Fill with `failed`: a row's orbit means something only once its status is 0 or 1.
+        const auto failed = static_cast<std::int8_t>(solver::OrbitClass::failed);
+        Handle o = io::create_dataset(f, "samples/orbit", et, {N}, &failed);
+        for (const auto& c : L.scalars) io::create_dataset(f, "samples/" + c, H5T_IEEE_F64LE, {N}, &kNaN);
+        io::create_dataset(f, "timing/sample_seconds", H5T_IEEE_F64LE, {N}, &kNaN);
+        Handle rt = io::fixed_string_type(kReasonLength);
+        const std::vector<char> empty(kReasonLength, '\0');
+        Handle rr = io::create_dataset(f, "run/reason_text", rt, {N}, empty.data());
+        if (!L.series.empty()) {
+            io::write_vector(f, "series/tau", L.series_tau);
+            const auto T = static_cast<hsize_t>(L.series_tau.size());
+            for (const auto& name : L.series)
+                io::create_dataset(f, "series/" + name, H5T_IEEE_F64LE, {N, T}, &kNaN,
+                                   {std::min<hsize_t>(kSeriesChunkRows, std::max<hsize_t>(N, 1)), T});
+        }
+        check(H5Fflush(f, H5F_SCOPE_GLOBAL), "H5Fflush");
+    }
+    if (std::rename(tmp.c_str(), path.c_str()) != 0)
+        throw io::H5Error("cannot rename " + tmp + " to " + path + ": " + std::strerror(errno));
+}
+
+Layout read_layout(hid_t f) {
+    Layout L;
+    L.n = io::read_attr_int(f, "n_samples");
+    L.inputs = io::read_strings(f, "inputs/names");
+    // Scalars: every /samples member except the fixed ones, in the order the run defines
+    // (stored order is alphabetical, so the run's order is kept in /run/scalars).
+    L.scalars = io::read_strings(f, "run/scalars");
+    if (io::exists(f, "series/tau")) {
+        L.series_tau = io::read_doubles(f, "series/tau");
+        L.series = io::read_strings(f, "run/series");
+    }
+    return L;
+}
+
+void RowBlock::reset(const Layout& L, std::int64_t b, std::int64_t cap) {
+    begin = b;
+    count = 0;
+    const auto c = static_cast<std::size_t>(cap);
+    inputs.assign(c * static_cast<std::size_t>(L.d()), kNaN);
+    scalars.assign(L.scalars.size(), std::vector<double>(c, kNaN));
+    status.assign(c, -1);
+    orbit.assign(c, static_cast<std::int8_t>(solver::OrbitClass::failed));
+    reason.assign(c * kReasonLength, '\0');
+    seconds.assign(c, kNaN);
+    series.assign(L.series.size(), std::vector<double>(c * static_cast<std::size_t>(L.T()), kNaN));
+}
+
+void RowBlock::set_reason(std::int64_t j, const std::string& r) {
+    std::size_t n = std::min(r.size(), kReasonLength - 1);
+    // Do not cut a UTF-8 sequence (reasons may contain τ): back up over continuation bytes.
+    if (n < r.size())
+        while (n > 0 && (static_cast<unsigned char>(r[n]) & 0xC0) == 0x80) --n;
+    char* dst = reason.data() + static_cast<std::size_t>(j) * kReasonLength;
+    std::memset(dst, 0, kReasonLength);
+    std::memcpy(dst, r.data(), n);
+}
+
+ParallelFile::ParallelFile(MPI_Comm comm, const std::string& path) {
+    io::silence_errors();
+    fapl_ = Handle(H5Pcreate(H5P_FILE_ACCESS), K::Plist, "H5Pcreate");
+    check(H5Pset_fapl_mpio(fapl_, comm, MPI_INFO_NULL), "H5Pset_fapl_mpio");
+    file_ = Handle(H5Fopen(path.c_str(), H5F_ACC_RDWR, fapl_), K::File, "opening " + path + " with MPI-IO");
+    dxpl_ = Handle(H5Pcreate(H5P_DATASET_XFER), K::Plist, "H5Pcreate");
+    check(H5Pset_dxpl_mpio(dxpl_, H5FD_MPIO_INDEPENDENT), "H5Pset_dxpl_mpio");
+    layout_ = read_layout(file_);
+    inputs_ = io::open_dataset(file_, "inputs/values");
+    status_ = io::open_dataset(file_, "samples/status");
+    orbit_ = io::open_dataset(file_, "samples/orbit");
+    reason_ = io::open_dataset(file_, "run/reason_text");
+    seconds_ = io::open_dataset(file_, "timing/sample_seconds");
+    for (const auto& c : layout_.scalars) scalars_.push_back(io::open_dataset(file_, "samples/" + c));
+    for (const auto& s : layout_.series) series_.push_back(io::open_dataset(file_, "series/" + s));
+    reason_type_ = io::fixed_string_type(kReasonLength);
+    orbit_type_ = orbit_enum_type();
+}
+
+ParallelFile::~ParallelFile() {
+    try {
+        close();
+    } catch (...) {
+    }
+}
+
+void ParallelFile::close() {
+    if (!file_.valid()) return;
+    for (auto& h : scalars_) h.close();
+    for (auto& h : series_) h.close();
+    inputs_.close();
+    status_.close();
+    orbit_.close();
+    reason_.close();
+    seconds_.close();
+    file_.close();
+}
+
+void ParallelFile::write(const RowBlock& b) {
+    if (b.count == 0) return;
+    const double t0 = MPI_Wtime();
+    io::write_rows(inputs_, H5T_NATIVE_DOUBLE, b.begin, b.count, b.inputs.data(), dxpl_);
+    for (std::size_t c = 0; c < scalars_.size(); ++c)
+        io::write_rows(scalars_[c], H5T_NATIVE_DOUBLE, b.begin, b.count, b.scalars[c].data(), dxpl_);
+    for (std::size_t s = 0; s < series_.size(); ++s)
+        io::write_rows(series_[s], H5T_NATIVE_DOUBLE, b.begin, b.count, b.series[s].data(), dxpl_);
+    io::write_rows(orbit_, orbit_type_, b.begin, b.count, b.orbit.data(), dxpl_);
+    io::write_rows(reason_, reason_type_, b.begin, b.count, b.reason.data(), dxpl_);
+    io::write_rows(seconds_, H5T_NATIVE_DOUBLE, b.begin, b.count, b.seconds.data(), dxpl_);
+    // Last: a row counts as done only once everything else of it is on disk.
+    io::write_rows(status_, H5T_NATIVE_INT8, b.begin, b.count, b.status.data(), dxpl_);
+    write_seconds_ += MPI_Wtime() - t0;
+}
+
+void ParallelFile::read_status(std::int64_t row0, std::int64_t n, std::int8_t* out) const {
+    io::read_rows(status_, H5T_NATIVE_INT8, row0, n, out, dxpl_);
+}
+
+void ParallelFile::read_orbit(std::int64_t row0, std::int64_t n, std::int8_t* out) const {
+    io::read_rows(orbit_, orbit_type_, row0, n, out, dxpl_);
+}
+
+void ParallelFile::read_scalar(int column, std::int64_t row0, std::int64_t n, double* out) const {
+    io::read_rows(scalars_[static_cast<std::size_t>(column)], H5T_NATIVE_DOUBLE, row0, n, out, dxpl_);
+}
+
+FileInfo read_file_info(hid_t f) {
+    FileInfo i;
+    i.meta.scene = io::read_attr_string(f, "scene");
+    i.meta.seed = io::read_attr_int(f, "seed");
+    i.meta.design = io::read_attr_string(f, "design");
+    i.meta.n_ranks = io::read_attr_int(f, "n_ranks");
+    i.n_samples = io::read_attr_int(f, "n_samples");
+    i.complete = io::read_attr_int(f, "complete") != 0;
+    i.wall_seconds = io::read_attr_double(f, "wall_seconds");
+    i.tribomc_version = io::read_attr_string(f, "tribomc_version");
+    i.git_commit = io::read_attr_string(f, "git_commit");
+    i.build_flags = io::read_attr_string(f, "build_flags");
+    return i;
+}
+
+}  // namespace tribomc::ensemble

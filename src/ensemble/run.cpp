@@ -1,0 +1,541 @@
+#include "tribomc/ensemble/run.hpp"
+
+#include <unistd.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
+#include <thread>
+
+#include "tribomc/ensemble/accumulators.hpp"
+#include "tribomc/ensemble/postpass.hpp"
+#include "tribomc/ensemble/result_file.hpp"
+#include "tribomc/ensemble/sampler.hpp"
+#include "tribomc/io/scene.hpp"
+#include "tribomc/model/errors.hpp"
+#include "tribomc/model/params.hpp"
+#include "tribomc/model/test_models.hpp"
+#include "tribomc/solver/solve.hpp"
+#include "tribomc/uq/stats.hpp"
+
+namespace tribomc::ensemble {
+
+std::string default_output_path(const std::string& scene_path) {
+    return std::filesystem::path(scene_path).stem().string() + ".h5";
+}
+
+namespace {
+
+constexpr int kClasses = solver::kOrbitClassCount;
+constexpr std::int64_t kReadBlock = 1 << 16;
+
+int rank_of(MPI_Comm c) {
+    int r = 0;
+    MPI_Comm_rank(c, &r);
+    return r;
+}
+int size_of(MPI_Comm c) {
+    int s = 1;
+    MPI_Comm_size(c, &s);
+    return s;
+}
+
+void bcast_string(MPI_Comm comm, std::string& s) {
+    long long n = static_cast<long long>(s.size());
+    MPI_Bcast(&n, 1, MPI_LONG_LONG, 0, comm);
+    s.resize(static_cast<std::size_t>(n));
+    if (n > 0) MPI_Bcast(s.data(), static_cast<int>(n), MPI_CHAR, 0, comm);
+}
+
+/// A failure met by rank 0 during set-up, re-thrown identically on every rank so that all ranks
+/// leave the collective run together (and the command line gives one exit code).
+struct SetupError {
+    int kind = 0;  // 0 none, 1 ConfigError, 2 other
+    std::string key, value, allowed, detail;
+
+    void capture(const ConfigError& e) {
+        kind = 1;
+        key = e.key();
+        value = e.value();
+        allowed = e.allowed();
+        detail = e.what();
+    }
+    void capture(const std::exception& e) {
+        kind = 2;
+        detail = e.what();
+    }
+    void share(MPI_Comm comm) {
+        MPI_Bcast(&kind, 1, MPI_INT, 0, comm);
+        if (kind == 0) return;
+        bcast_string(comm, key);
+        bcast_string(comm, value);
+        bcast_string(comm, allowed);
+        bcast_string(comm, detail);
+        if (kind == 1) throw ConfigError(key, value, allowed, detail_only());
+        throw std::runtime_error(detail);
+    }
+    // ConfigError's what() is "key = value: detail (allowed: …)"; keep the detail part only.
+    std::string detail_only() const {
+        const std::string head = key + " = " + value + ": ";
+        std::string d = detail.rfind(head, 0) == 0 ? detail.substr(head.size()) : detail;
+        const std::string tail = " (allowed: " + allowed + ")";
+        if (d.size() >= tail.size() && d.compare(d.size() - tail.size(), tail.size(), tail) == 0)
+            d.resize(d.size() - tail.size());
+        return d;
+    }
+};
+
+std::string read_text(const std::string& path) {
+    std::ifstream in(path, std::ios::binary);
+    if (!in) throw ConfigError("SCENE", path, "a readable scene file", "cannot open");
+    std::ostringstream ss;
+    ss << in.rdbuf();
+    return ss.str();
+}
+
+/// Evaluates one row: the scene's nominal problem with the row's inputs set, solved (or a test
+/// model evaluated), into local row j of a RowBlock.
+class Evaluator {
+public:
+    Evaluator(const io::Scene& s, const std::vector<std::string>& inputs) : base_(s.problem), inputs_(inputs) {
+        test_model_ = s.problem.params.kind != model::ModelKind::Bush;
+        outputs_ = io::output_names(s.problem.params.kind);
+        if (test_model_) {
+            for (const auto& name : model::test_model_inputs(s.problem.params)) {
+                int pos = -1;
+                for (std::size_t k = 0; k < inputs.size(); ++k)
+                    if (inputs[k] == name) pos = static_cast<int>(k);
+                if (pos < 0)
+                    throw ConfigError("uncertain." + name, "(absent)",
+                                      "every input of the test model declared in [uncertain]");
+                test_pos_.push_back(pos);
+            }
+        } else if (s.problem.effects.series && !s.problem.outputs.series.empty()) {
+            series_ = s.problem.outputs.series;
+            grid_ = s.problem.outputs.grid();
+        }
+        if (const char* slow = std::getenv("TRIBOMC_TEST_SLOW_RANK0")) slow_seconds_ = std::atof(slow);
+    }
+    const std::vector<std::string>& outputs() const { return outputs_; }
+    const std::vector<std::string>& series() const { return series_; }
+    const std::vector<double>& grid() const { return grid_; }
+
+    /// Returns true when the sample failed.
+    bool operator()(const double* x, RowBlock& b, std::int64_t j, int rank) {
+        const auto t0 = std::chrono::steady_clock::now();
+        // Test hook (TRIBOMC_TEST_SLOW_RANK0=SECONDS): rank 0's first sample is deliberately slow,
+        // to show that the other ranks keep getting chunks meanwhile.
+        if (rank == 0 && slow_seconds_ > 0) {
+            std::this_thread::sleep_for(std::chrono::duration<double>(slow_seconds_));
+            slow_seconds_ = 0;
+        }
+        const std::size_t jj = static_cast<std::size_t>(j);
+        bool failed = false;
+        if (test_model_) {
+            std::vector<double> xs;
+            for (int p : test_pos_) xs.push_back(x[p]);
+            const double y = model::test_model_output(base_.params, xs);
+            b.scalars[0][jj] = y;
+            b.status[jj] = std::isfinite(y) ? 0 : 1;
+            failed = !std::isfinite(y);
+            if (failed) b.set_reason(j, "non_finite_output");
+            // A test model has no motion: `drifting` (no periodic class), never counted as failed.
+            b.orbit[jj] = static_cast<std::int8_t>(failed ? solver::OrbitClass::failed : solver::OrbitClass::drifting);
+        } else {
+            solver::Problem p = base_;
+            for (std::size_t k = 0; k < inputs_.size(); ++k) model::set_param(p.params, inputs_[k], x[k]);
+            solver::SampleResult r;
+            try {
+                r = solver::solve(p);
+            } catch (const std::exception& e) {  // the solver should not throw; keep the run going
+                r.status = solver::Status::Failed;
+                r.reason = std::string("exception: ") + e.what();
+            }
+            failed = !r.ok();
+            b.status[jj] = failed ? 1 : 0;
+            b.orbit[jj] = static_cast<std::int8_t>(failed ? solver::OrbitClass::failed : r.orbit.cls);
+            if (failed) b.set_reason(j, r.reason.empty() ? std::string("failed") : r.reason);
+            if (std::isnan(r.scalars.cost))  // deterministic work: steps + events (DESIGN.md)
+                r.scalars.cost = static_cast<double>(r.work.steps + r.work.events);
+            for (std::size_t c = 0; c < outputs_.size(); ++c) b.scalars[c][jj] = solver::get_scalar(r.scalars, outputs_[c]);
+            const std::size_t T = grid_.size();
+            for (std::size_t s = 0; s < series_.size(); ++s) {
+                const std::vector<double>* v = r.series.get(series_[s]);
+                if (v && v->size() == T) std::copy(v->begin(), v->end(), b.series[s].begin() + static_cast<long>(jj * T));
+            }
+        }
+        b.seconds[jj] = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        return failed;
+    }
+
+private:
+    solver::Problem base_;
+    std::vector<std::string> inputs_, outputs_, series_;
+    std::vector<double> grid_;
+    std::vector<int> test_pos_;
+    bool test_model_ = false;
+    double slow_seconds_ = 0;
+};
+
+bool same_layout(const Layout& a, const Layout& b) {
+    return a.n == b.n && a.inputs == b.inputs && a.scalars == b.scalars && a.series == b.series &&
+           a.series_tau == b.series_tau;
+}
+
+void print_progress(std::int64_t done, std::int64_t total, std::int64_t failed, double elapsed) {
+    const double rate = elapsed > 0 ? static_cast<double>(done) / elapsed : 0.0;
+    const double eta = rate > 0 ? static_cast<double>(total - done) / rate : NAN;
+    std::fprintf(stderr, "tribomc run: %lld/%lld samples (%.1f%%), %.4g/s, ETA %s, failed %lld\n",
+                 static_cast<long long>(done), static_cast<long long>(total),
+                 total > 0 ? 100.0 * static_cast<double>(done) / static_cast<double>(total) : 100.0, rate,
+                 std::isfinite(eta) ? (std::to_string(static_cast<long long>(std::ceil(eta))) + " s").c_str() : "?",
+                 static_cast<long long>(failed));
+}
+
+/// Rank 0, serial, after every rank closed the parallel file: reasons, /summary, attributes.
+void finish_file(const std::string& out, const Layout& L, const Accumulators& acc,
+                 const std::vector<SummaryEntry>& post, bool test_model, double level, int n_ranks,
+                 double wall_this_run) {
+    io::Handle f = io::open_file(out, true);
+    // /samples/reason (vlen) from the staging column, in blocks.
+    {
+        io::Handle staged = io::open_dataset(f, "run/reason_text");
+        io::Handle reason = io::open_dataset(f, "samples/reason");
+        io::Handle ft = io::fixed_string_type(kReasonLength);
+        io::Handle vt = io::vlen_string_type();
+        std::vector<char> buf(static_cast<std::size_t>(kReadBlock) * kReasonLength);
+        std::vector<const char*> ptr;
+        for (std::int64_t r = 0; r < L.n; r += kReadBlock) {
+            const std::int64_t n = std::min(kReadBlock, L.n - r);
+            io::read_rows(staged, ft, r, n, buf.data());
+            // Fixed strings are NUL-padded but may fill all kReasonLength bytes: terminate copies.
+            std::vector<std::string> s(static_cast<std::size_t>(n));
+            ptr.assign(static_cast<std::size_t>(n), nullptr);
+            for (std::int64_t j = 0; j < n; ++j) {
+                const char* p = buf.data() + static_cast<std::size_t>(j) * kReasonLength;
+                s[static_cast<std::size_t>(j)].assign(p, strnlen(p, kReasonLength));
+                ptr[static_cast<std::size_t>(j)] = s[static_cast<std::size_t>(j)].c_str();
+            }
+            io::write_rows(reason, vt, r, n, ptr.data());
+        }
+    }
+    io::unlink(f, "summary");
+    std::vector<SummaryEntry> e;
+    auto scalar = [&](const std::string& p, double v) {
+        SummaryEntry s;
+        s.path = p;
+        s.shape = {0};
+        s.d = {v};
+        e.push_back(std::move(s));
+    };
+    auto iscalar = [&](const std::string& p, std::int64_t v) {
+        SummaryEntry s;
+        s.path = p;
+        s.shape = {0};
+        s.i = {v};
+        s.is_int = true;
+        e.push_back(std::move(s));
+    };
+    for (std::size_t c = 0; c < L.scalars.size(); ++c) {
+        const uq::Moments& m = acc.all[c];
+        const std::string base = "summary/" + L.scalars[c] + "/";
+        scalar(base + "mean", m.count > 0 ? m.mean : NAN);
+        scalar(base + "std", m.stddev());
+        const uq::Interval ci = uq::mean_ci(m, level);
+        e.push_back({base + "mean_ci", {}, {ci.lo, ci.hi}, {}, false});
+        iscalar(base + "n_valid", static_cast<std::int64_t>(m.count));
+    }
+    if (!test_model) {
+        std::vector<std::string> names;
+        std::vector<double> prob, pci;
+        for (int k = 0; k < kClasses; ++k) {
+            names.emplace_back(solver::to_string(static_cast<solver::OrbitClass>(k)));
+            prob.push_back(acc.classes.probability(k));
+            const uq::Interval ci = acc.classes.probability_ci(k, level);
+            pci.push_back(ci.lo);
+            pci.push_back(ci.hi);
+        }
+        io::write_strings(f, "summary/orbit/classes", names);
+        e.push_back({"summary/orbit/counts", {}, {}, acc.classes.counts, true});
+        e.push_back({"summary/orbit/probability", {}, prob, {}, false});
+        e.push_back({"summary/orbit/probability_ci", {static_cast<hsize_t>(kClasses), 2}, pci, {}, false});
+        for (int k = 0; k < kClasses; ++k) {
+            if (k == static_cast<int>(solver::OrbitClass::failed) || acc.classes.counts[static_cast<std::size_t>(k)] == 0)
+                continue;
+            for (std::size_t c = 0; c < L.scalars.size(); ++c) {
+                const uq::Moments& m = acc.conditional(k, static_cast<int>(c));
+                const std::string base = std::string("summary/conditional/") +
+                                         solver::to_string(static_cast<solver::OrbitClass>(k)) + "/" +
+                                         L.scalars[c] + "/";
+                scalar(base + "mean", m.count > 0 ? m.mean : NAN);
+                scalar(base + "std", m.stddev());
+                iscalar(base + "n", static_cast<std::int64_t>(m.count));
+            }
+        }
+    }
+    write_entries(f, e);
+    write_entries(f, post);
+    const double previous = io::read_attr_double(f, "wall_seconds");
+    io::write_attr(f, "wall_seconds", previous + wall_this_run);
+    io::write_attr(f, "n_ranks", static_cast<std::int64_t>(n_ranks));
+    io::check(H5Fflush(f, H5F_SCOPE_GLOBAL), "H5Fflush");
+    // Last: the file is complete only once every sample has a row and the post-pass is stored.
+    io::write_attr(f, "complete", std::int64_t{1});
+}
+
+}  // namespace
+
+RunReport run_ensemble(MPI_Comm comm, const RunOptions& o) {
+    const double t_start = MPI_Wtime();
+    const int rank = rank_of(comm), size = size_of(comm);
+    RunReport rep;
+
+    // 1. The scene: rank 0 reads the text, every rank parses it (deterministic: all ranks agree,
+    //    or all throw the same ConfigError).
+    SetupError err;
+    std::string text;
+    if (rank == 0) {
+        try {
+            text = read_text(o.scene_path);
+        } catch (const ConfigError& e) {
+            err.capture(e);
+        }
+    }
+    err.share(comm);
+    bcast_string(comm, text);
+    const io::Scene scene = io::parse_scene(text, o.scene_path, o.sets);
+    const Sampler sampler(scene);
+    Evaluator eval(scene, sampler.names());
+    const bool test_model = scene.problem.params.kind != model::ModelKind::Bush;
+
+    Layout L;
+    L.n = sampler.rows();
+    L.inputs = sampler.names();
+    L.scalars = eval.outputs();
+    if (!eval.series().empty()) {
+        L.series = eval.series();
+        L.series_tau = eval.grid();
+    }
+    FileMeta meta;
+    meta.scene = scene.text;
+    meta.seed = static_cast<std::int64_t>(scene.design.seed);
+    meta.design = sampler.design_name();
+    meta.n_ranks = size;
+    rep.out = o.out.empty() ? default_output_path(o.scene_path) : o.out;
+    rep.n_samples = L.n;
+
+    // 2. The file (rank 0): create it, or check and scan it for --resume.
+    IntervalSet todo;
+    std::int64_t resumed = 0;
+    if (rank == 0) {
+        try {
+            namespace fs = std::filesystem;
+            const bool exists = fs::exists(rep.out);
+            if (exists && !o.resume && !o.force)
+                throw ConfigError("--out", rep.out,
+                                  "a path that does not exist yet, or --resume to continue the file, or --force to replace it",
+                                  "file exists");
+            if (exists && o.resume) {
+                if (!io::is_hdf5(rep.out))
+                    throw ConfigError("--out", rep.out, "a result file of tribomc run", "not an HDF5 file");
+                io::Handle f = io::open_file(rep.out, false);
+                if (!io::has_attr(f, "scene") || !io::has_attr(f, "seed") || !io::exists(f, "run/scalars"))
+                    throw ConfigError("--out", rep.out, "a result file of tribomc run", "no scene attribute");
+                const FileInfo info = read_file_info(f);
+                if (info.meta.scene != meta.scene)
+                    throw ConfigError("--resume", rep.out, "a file made from the same scene and --set values",
+                                      "the file's scene attribute differs from this scene");
+                if (info.meta.seed != meta.seed)
+                    throw ConfigError("--resume", rep.out, "a file made with the same design.seed",
+                                      "seed " + std::to_string(info.meta.seed) + " in the file");
+                if (!same_layout(read_layout(f), L))
+                    throw ConfigError("--resume", rep.out, "a file with this scene's inputs and outputs",
+                                      "different datasets");
+                io::Handle st = io::open_dataset(f, "samples/status");
+                std::vector<std::int8_t> buf(static_cast<std::size_t>(std::min(kReadBlock, std::max<std::int64_t>(L.n, 1))));
+                for (std::int64_t r = 0; r < L.n; r += kReadBlock) {
+                    const std::int64_t n = std::min(kReadBlock, L.n - r);
+                    io::read_rows(st, H5T_NATIVE_INT8, r, n, buf.data());
+                    todo.append(IntervalSet::pending(buf.data(), n, r));
+                }
+                resumed = L.n - todo.count();
+            } else {
+                if (exists) fs::remove(rep.out);
+                create_result_file(rep.out, L, meta);
+                todo = IntervalSet::range(L.n);
+            }
+        } catch (const ConfigError& e) {
+            err.capture(e);
+        } catch (const std::exception& e) {
+            err.capture(e);
+        }
+    }
+    err.share(comm);
+    MPI_Bcast(&resumed, 1, MPI_INT64_T, 0, comm);
+    rep.resumed = resumed;
+    const std::int64_t to_do = L.n - resumed;
+
+    // 3. Rows, on every rank.
+    Accumulators acc(static_cast<int>(L.scalars.size()), kClasses);
+    const int nS = static_cast<int>(L.scalars.size());
+    double compute_seconds = 0, io_seconds = 0, comm_seconds = 0;
+    SchedulerStats sstats;
+    {
+        ParallelFile pf(comm, rep.out);
+        if (resumed > 0) {
+            // Rows done before: each rank adds a slice to its accumulators, before any new row
+            // is written (the barrier), so none is counted twice.
+            const std::int64_t lo = L.n * rank / size, hi = L.n * (rank + 1) / size;
+            std::vector<std::int8_t> st(static_cast<std::size_t>(kReadBlock)), ob(st.size());
+            std::vector<double> v(st.size() * static_cast<std::size_t>(nS)), row(static_cast<std::size_t>(nS));
+            for (std::int64_t r = lo; r < hi; r += kReadBlock) {
+                const std::int64_t n = std::min(kReadBlock, hi - r);
+                pf.read_status(r, n, st.data());
+                pf.read_orbit(r, n, ob.data());
+                for (int c = 0; c < nS; ++c) pf.read_scalar(c, r, n, v.data() + static_cast<std::size_t>(c) * kReadBlock);
+                for (std::int64_t j = 0; j < n; ++j) {
+                    for (int c = 0; c < nS; ++c) row[static_cast<std::size_t>(c)] = v[static_cast<std::size_t>(c * kReadBlock + j)];
+                    acc.add(st[static_cast<std::size_t>(j)], ob[static_cast<std::size_t>(j)], row.data());
+                }
+            }
+        }
+        MPI_Barrier(comm);
+
+        Scheduler sched(comm, todo, o.chunks);
+        const double t_rows = steady_seconds();
+        if (rank == 0 && !o.quiet) {
+            sched.on_progress(
+                [&](std::int64_t done, std::int64_t failed) {
+                    print_progress(done, to_do, failed, steady_seconds() - t_rows);
+                },
+                o.progress_interval);
+        }
+        // Rows are buffered per chunk (at most `cap` rows, bounded in bytes) and written when the
+        // buffer is full or the chunk ends: a handful of independent writes per chunk.
+        const std::int64_t row_bytes = 8 * (L.d() + nS + 1 + L.T() * static_cast<std::int64_t>(L.series.size())) +
+                                       2 + static_cast<std::int64_t>(kReasonLength);
+        const std::int64_t cap = std::clamp<std::int64_t>((8 << 20) / row_bytes, 1, std::max<std::int64_t>(1, o.chunks.max_chunk));
+        RowBlock block;
+        std::vector<double> x(static_cast<std::size_t>(std::max<std::int64_t>(L.d(), 1)));
+        std::vector<double> vals(static_cast<std::size_t>(nS));
+        std::int64_t done_since = 0, failed_since = 0;
+        for (Chunk c = sched.next(); !c.empty(); c = sched.next(done_since, failed_since)) {
+            done_since = failed_since = 0;
+            for (std::int64_t b0 = c.begin; b0 < c.end; b0 += cap) {
+                const std::int64_t n = std::min(cap, c.end - b0);
+                block.reset(L, b0, n);
+                const double tc = MPI_Wtime();
+                for (std::int64_t j = 0; j < n; ++j) {
+                    sampler.row(b0 + j, block.inputs.data() + j * L.d());
+                    const bool failed = eval(block.inputs.data() + j * L.d(), block, j, rank);
+                    block.count = j + 1;
+                    for (int s = 0; s < nS; ++s) vals[static_cast<std::size_t>(s)] = block.scalars[static_cast<std::size_t>(s)][static_cast<std::size_t>(j)];
+                    acc.add(block.status[static_cast<std::size_t>(j)], block.orbit[static_cast<std::size_t>(j)], vals.data());
+                    if (rank == 0) sched.add_local_progress(1, failed ? 1 : 0);
+                    else {
+                        ++done_since;
+                        failed_since += failed ? 1 : 0;
+                    }
+                }
+                compute_seconds += MPI_Wtime() - tc;
+                pf.write(block);
+            }
+        }
+        sched.finish();
+        sstats = sched.stats();
+        comm_seconds += sstats.wait_seconds;
+        io_seconds = pf.write_seconds();
+        pf.close();
+    }
+    const double t_red = MPI_Wtime();
+    MPI_Barrier(comm);
+    acc.reduce(comm, 0);
+    comm_seconds += MPI_Wtime() - t_red;
+
+    double sums[3] = {compute_seconds, io_seconds, comm_seconds}, tot[3] = {0, 0, 0};
+    MPI_Reduce(sums, tot, 3, MPI_DOUBLE, MPI_SUM, 0, comm);
+    std::int64_t mine[2] = {sstats.samples, sstats.chunks};
+    std::vector<std::int64_t> all(static_cast<std::size_t>(2 * size));
+    MPI_Gather(mine, 2, MPI_INT64_T, all.data(), 2, MPI_INT64_T, 0, comm);
+
+    // 4. Post-pass: scalar columns and series shared out round-robin; entries gathered to rank 0.
+    const double t_post = MPI_Wtime();
+    PostpassOptions po;
+    po.exceed = scene.problem.outputs.exceed;
+    po.level = scene.sensitivity.level;
+    std::vector<int> my_scalars, my_series;
+    for (int c = 0; c < nS; ++c)
+        if (c % size == rank) my_scalars.push_back(c);
+    for (int s = 0; s < static_cast<int>(L.series.size()); ++s)
+        if ((nS + s) % size == rank) my_series.push_back(s);
+    std::vector<char> packed;
+    try {
+        io::Handle f = io::open_file(rep.out, false);
+        packed = pack(postpass(f, L, my_scalars, my_series, po));
+        err = {};
+    } catch (const std::exception& e) {
+        err.capture(e);
+    }
+    int bad = err.kind, any_bad = 0;
+    MPI_Allreduce(&bad, &any_bad, 1, MPI_INT, MPI_MAX, comm);
+    if (any_bad) throw std::runtime_error(err.kind ? "post-pass: " + err.detail : "post-pass failed on another rank");
+    int len = static_cast<int>(packed.size());
+    std::vector<int> lens(static_cast<std::size_t>(size)), displs(static_cast<std::size_t>(size));
+    MPI_Gather(&len, 1, MPI_INT, lens.data(), 1, MPI_INT, 0, comm);
+    std::vector<char> gathered;
+    if (rank == 0) {
+        int total = 0;
+        for (int r = 0; r < size; ++r) {
+            displs[static_cast<std::size_t>(r)] = total;
+            total += lens[static_cast<std::size_t>(r)];
+        }
+        gathered.resize(static_cast<std::size_t>(total));
+    }
+    MPI_Gatherv(packed.data(), len, MPI_CHAR, gathered.data(), lens.data(), displs.data(), MPI_CHAR, 0, comm);
+    MPI_Barrier(comm);  // every read-only handle is closed before rank 0 opens the file to write
+
+    if (rank == 0) {
+        try {
+            std::vector<SummaryEntry> post;
+            for (int r = 0; r < size; ++r) {
+                std::vector<char> part(gathered.begin() + displs[static_cast<std::size_t>(r)],
+                                       gathered.begin() + displs[static_cast<std::size_t>(r)] + lens[static_cast<std::size_t>(r)]);
+                auto es = unpack(part);
+                post.insert(post.end(), es.begin(), es.end());
+            }
+            finish_file(rep.out, L, acc, post, test_model, po.level, size, MPI_Wtime() - t_start);
+        } catch (const std::exception& e) {
+            err.capture(e);
+        }
+    }
+    err.share(comm);
+    MPI_Barrier(comm);
+
+    rep.computed = to_do;
+    rep.ok = acc.ok;
+    rep.failed = acc.failed;
+    rep.wall_seconds = MPI_Wtime() - t_start;
+    rep.compute_seconds = tot[0];
+    rep.io_seconds = tot[1];
+    rep.comm_seconds = tot[2];
+    rep.postpass_seconds = MPI_Wtime() - t_post;
+    for (int r = 0; r < size && rank == 0; ++r) {
+        rep.rank_samples.push_back(all[static_cast<std::size_t>(2 * r)]);
+        rep.rank_chunks.push_back(all[static_cast<std::size_t>(2 * r + 1)]);
+    }
+    std::int64_t failed_total = acc.failed;
+    MPI_Bcast(&failed_total, 1, MPI_INT64_T, 0, comm);
+    rep.exit_code = failed_total > 0 ? 3 : 0;
+    if (rank == 0 && !o.quiet)
+        std::fprintf(stderr, "tribomc run: %lld samples (%lld ok, %lld failed; %lld computed now) in %.3g s on %d rank%s -> %s\n",
+                     static_cast<long long>(L.n), static_cast<long long>(acc.ok), static_cast<long long>(acc.failed),
+                     static_cast<long long>(to_do), rep.wall_seconds, size, size == 1 ? "" : "s", rep.out.c_str());
+    return rep;
+}
+
+}  // namespace tribomc::ensemble

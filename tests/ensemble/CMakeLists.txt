@@ -1,0 +1,21 @@
+# MPI tests of the ensemble room (launched with mpiexec; TRIBOMC_TEST_ENV lets Open MPI run as root
+# and oversubscribe the 2 cores). Test programs under mpi/ are plain MPI executables.
+set(_mpiexec ${MPIEXEC_EXECUTABLE})
+if(NOT _mpiexec)
+  set(_mpiexec mpiexec)
+endif()
+
+# The scheduler depends on MPI only: its programs compile scheduler.cpp directly, so they build
+# even while other rooms' sources are in flux.
+add_executable(ensemble_sched_slow_rank0 mpi/sched_slow_rank0.cpp ${CMAKE_SOURCE_DIR}/src/ensemble/scheduler.cpp)
+target_include_directories(ensemble_sched_slow_rank0 PRIVATE ${CMAKE_SOURCE_DIR}/include)
+target_link_libraries(ensemble_sched_slow_rank0 PRIVATE MPI::MPI_CXX)
+add_test(NAME "ensemble: scheduler keeps granting while rank 0 is in a slow sample (-n 3)"
+         COMMAND ${_mpiexec} -n 3 --oversubscribe $<TARGET_FILE:ensemble_sched_slow_rank0>)
+set_tests_properties("ensemble: scheduler keeps granting while rank 0 is in a slow sample (-n 3)"
+                     PROPERTIES ENVIRONMENT "${TRIBOMC_TEST_ENV}" TIMEOUT 60)
+
+# Micro-benchmark (bench/ensemble_grant_rate.sh runs it at -n 16 --oversubscribe).
+add_executable(ensemble_grant_rate mpi/grant_rate.cpp ${CMAKE_SOURCE_DIR}/src/ensemble/scheduler.cpp)
+target_include_directories(ensemble_grant_rate PRIVATE ${CMAKE_SOURCE_DIR}/include)
+target_link_libraries(ensemble_grant_rate PRIVATE MPI::MPI_CXX)
