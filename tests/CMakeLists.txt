@@ -8,7 +8,11 @@ foreach(room model solver uq io ensemble cli)
   file(GLOB _tsrc CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${room}/*.cpp)
   if(_tsrc)
     add_executable(test_${room} ${_tsrc})
-    target_link_libraries(test_${room} PRIVATE tribomc_ensemble Catch2::Catch2WithMain)
+    set(_lib tribomc_${room})
+    if(room STREQUAL "cli")
+      set(_lib tribomc_ensemble)
+    endif()
+    target_link_libraries(test_${room} PRIVATE ${_lib} Catch2::Catch2WithMain)
     target_compile_definitions(test_${room} PRIVATE TRIBOMC_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
                                TRIBOMC_BINARY="$<TARGET_FILE:tribomc>")
     catch_discover_tests(test_${room} TEST_PREFIX "${room}: " PROPERTIES ENVIRONMENT "${TRIBOMC_TEST_ENV}"

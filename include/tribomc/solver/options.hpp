@@ -26,8 +26,11 @@ struct SolverOptions {
     /// located on the dense output to round-off; the closed-form path ignores them.
     double rtol = 1e-10;
     double atol = 1e-12;
-    /// Largest RK step (also caps a closed-form segment, bounding growth of round-off).
+    /// Largest RK step.
     double h_max = 1.0;
+    /// Fixed RK step size (0: adaptive). For convergence-order tests and work–precision studies:
+    /// every step is accepted, events are still located on the dense output.
+    double fixed_step = 0.0;
     /// Heat method and its accuracy knobs (issue 3): number of modes M, tail correction for modes
     /// beyond M, radial points of the PDE method.
     HeatMethod heat = HeatMethod::Modal;

@@ -1,0 +1,1009 @@
+// The reduced solver of one sample (MODEL.md; issue 2 item 4). One event-driven state machine
+// (slip on a friction branch, stick, rest at a stop) with two propagators behind it:
+//  - the closed-form path (p constant): each branch is a linear ODE solved exactly (LinearFlow);
+//    events are roots of the closed form, bracketed by the closed-form zeros of v and a;
+//  - the Runge–Kutta path (p(τ) from load history, wear and heat): DOP853 with dense output over
+//    (Δφ, v, ∫p, coupling states); events located on the dense output, then the step is redone
+//    exactly to the event, so the state at an event has the integrator's accuracy.
+// Displacements are integrated relative to the position at the start of each segment (Δφ), so a
+// rebound of 1e-8 from a stop keeps full relative precision (chatter).
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "roots.hpp"
+#include "tribomc/model/friction.hpp"
+#include "tribomc/solver/classify.hpp"
+#include "tribomc/solver/closed_form.hpp"
+#include "tribomc/solver/coupling.hpp"
+#include "tribomc/solver/dop853.hpp"
+#include "tribomc/solver/solve.hpp"
+
+namespace tribomc::solver {
+
+namespace {
+
+using model::Branch;
+constexpr double kInf = std::numeric_limits<double>::infinity();
+constexpr int kSub = 8;  // sub-samples per RK step for sign changes of event functions
+
+enum class Mode { Slip, Stick, Rest };
+
+enum class HitKind { None, StopPlus, StopMinus, Level, Release, RestRelease, ContactOpen, ContactClose };
+
+struct Hit {
+    HitKind kind = HitKind::None;
+    double level = 0.0;  // for Level: the velocity reached
+    int dir = 0;         // for Level: +1 reached from below, −1 from above
+};
+
+std::string fmtd(double x) {
+    char b[64];
+    std::snprintf(b, sizeof b, "%.6g", x);
+    return b;
+}
+
+class Driver {
+public:
+    explicit Driver(const Problem& pr)
+        : pr_(pr), m_(pr.params), o_(pr.solver), fr_(pr.params), w2_(pr.params.omega0_sq), T_(pr.solver.horizon) {}
+
+    SampleResult run();
+
+private:
+    // ---- set-up and bookkeeping ----
+    void init();
+    void fail(const std::string& reason) {
+        if (failed_) return;
+        failed_ = true;
+        R_.status = Status::Failed;
+        R_.reason = reason;
+    }
+    void count_event();
+    void log(EventKind k, int stop = 0, double vb = NAN, double va = NAN) {
+        count_event();
+        if (pr_.effects.events) R_.events.push_back({t_, k, stop, vb, va});
+    }
+    double slide_factor(double v) const;  // g = Ψ(v)·|ω1 − v| on the current branch (slip)
+    double pressure_at(double t, const double* z, double g) const;
+    double cur_pressure(double g) const { return pressure_at(t_, z_.data(), g); }
+    double g_of_mode(double v) const {
+        if (mode_ == Mode::Stick) return 0.0;
+        if (mode_ == Mode::Rest) return fr_.Psi(0.0) * m_.omega1;
+        return slide_factor(v);
+    }
+    void record(double t, double phi, double v, double p, double theta, double wear);
+    void sample_extrema(double p, double theta) {
+        p_max_ = std::max(p_max_, p);
+        theta_max_ = std::max(theta_max_, theta);
+    }
+    Branch branch_for(double v, double a) const { return fr_.branch(v, a > 0 ? +1 : (a < 0 ? -1 : 0)); }
+
+    // ---- event consequences (shared by both paths) ----
+    void handle(const Hit& h);
+    void impact(int stop);
+    void at_level(double level, int dir);
+    void begin_stick();
+    void enter_rest_or_slip_at_plus_stop();
+
+    // ---- closed-form path ----
+    Hit cf_slip(double tmax);
+    Hit cf_stick(double tmax);
+    Hit cf_rest(double tmax);
+
+    // ---- Runge–Kutta path ----
+    Hit rk_advance(double tmax, bool events_on = true);
+    void rhs(double t, const double* y, double* dy, double phiref) const;
+    Hit rk_find_event(double ta, double tb, double phiref, double& te);
+    void rk_record(double ta, double tb, double phiref, bool include_end);
+    double next_breakpoint(double t) const;
+
+    const Problem& pr_;
+    const model::Params& m_;
+    const SolverOptions& o_;
+    model::Friction fr_;
+    double w2_, T_;
+    bool cf_ = true;
+    std::unique_ptr<Coupling> cpl_;
+    double pconst_ = 1.0;
+    int nz_ = 0;
+
+    // state
+    double t_ = 0.0, phi_ = 0.0, v_ = 0.0;
+    Mode mode_ = Mode::Slip;
+    Branch br_ = Branch::B;
+    bool open_ = false;
+    std::vector<double> z_;
+
+    // RK workspace
+    Dop853 rk_;
+    std::vector<double> y_, f0_, y1_, f1_, ye_, buf_;
+    double h_ = 0.0;
+    std::vector<double> bps_;
+
+    // closed-form workspace
+    std::vector<double> zv_, za_;
+
+    // accumulators
+    double int_p_ = 0.0, p_max_ = -kInf, theta_max_ = 0.0;
+    double stick_time_ = 0.0, rest_time_ = 0.0, energy_ = 0.0, vimp_max_ = 0.0;
+    long impacts_ = 0;
+    std::vector<Mark> marks_;
+    std::vector<double> grid_;
+    std::size_t gi_ = 0;
+    bool want_[5] = {false, false, false, false, false};  // phi v p theta wear
+    long bucket_ = -1, bucket_count_ = 0;
+    double last_event_t_ = -1.0;
+    long same_t_ = 0;
+    bool failed_ = false;
+    SampleResult R_;
+};
+
+// ------------------------------------------------------------------------------------------------
+
+double Driver::slide_factor(double v) const {
+    // On the current branch, continued analytically beyond its kinks (events stop at the kinks).
+    double c0, c1;
+    fr_.linear_coeffs(br_, c0, c1);
+    const double sgn = (br_ == Branch::A || br_ == Branch::B) ? 1.0 : -1.0;
+    return sgn * (c0 + c1 * v) * sgn * (m_.omega1 - v);  // Ψ·|ω1 − v|
+}
+
+double Driver::pressure_at(double t, const double* z, double g) const {
+    if (open_) return 0.0;
+    if (cf_) return pconst_;
+    return cpl_->contact(t, z, g);
+}
+
+void Driver::count_event() {
+    ++R_.work.events;
+    if (R_.work.events > o_.max_events) {
+        fail("event_cap: more than " + std::to_string(o_.max_events) + " events by tau = " + fmtd(t_));
+        return;
+    }
+    const long b = static_cast<long>(std::floor(t_));
+    if (b != bucket_) {
+        bucket_ = b;
+        bucket_count_ = 0;
+    }
+    if (++bucket_count_ > o_.max_event_rate) {
+        fail("event_rate: more than " + fmtd(o_.max_event_rate) + " events in one unit of tau at tau = " + fmtd(t_));
+        return;
+    }
+    if (t_ == last_event_t_) {
+        if (++same_t_ > 1000) fail("zeno: events do not advance time at tau = " + fmtd(t_));
+    } else {
+        same_t_ = 0;
+        last_event_t_ = t_;
+    }
+}
+
+void Driver::record(double t, double phi, double v, double p, double theta, double wear) {
+    const double vals[5] = {phi, v, p, theta, wear};
+    std::vector<double>* dst[5] = {&R_.series.phi, &R_.series.v, &R_.series.p, &R_.series.theta, &R_.series.wear};
+    (void)t;
+    for (int i = 0; i < 5; ++i)
+        if (want_[i]) dst[i]->push_back(vals[i]);
+}
+
+// ------------------------------------------------------------------------------------------------
+
+void Driver::init() {
+    const auto& e = pr_.effects;
+    const bool constant_p = !e.heat && !e.wear && m_.h_U.is_constant();
+    switch (o_.path) {
+        case MechanicsPath::Auto: cf_ = constant_p; break;
+        case MechanicsPath::ClosedForm:
+            cf_ = true;
+            if (!constant_p) fail("closed_form_needs_constant_pressure: heat, wear or a time-varying h_U is on");
+            break;
+        case MechanicsPath::RK: cf_ = false; break;
+    }
+    cpl_ = make_coupling(m_, e, o_);
+    nz_ = cpl_->size();
+    z_.assign(static_cast<std::size_t>(nz_), 0.0);
+    cpl_->initial(z_.data());
+    R_.work.modes = cpl_->modes();
+    if (cf_) pconst_ = m_.h_U(0.0);
+    if (!cf_) {
+        const int n = 3 + nz_;
+        rk_.resize(n);
+        for (auto* v : {&y_, &f0_, &y1_, &f1_, &ye_, &buf_}) v->assign(static_cast<std::size_t>(n), 0.0);
+        bps_ = cpl_->breakpoints();
+        for (double b : m_.h_U.breakpoints()) bps_.push_back(b);
+        std::sort(bps_.begin(), bps_.end());
+        bps_.erase(std::unique(bps_.begin(), bps_.end()), bps_.end());
+    }
+    grid_ = pr_.outputs.grid();
+    grid_.erase(std::remove_if(grid_.begin(), grid_.end(), [&](double g) { return g < 0.0 || g > T_; }), grid_.end());
+    static const char* names[5] = {"phi", "v", "p", "theta", "wear"};
+    for (const auto& s : pr_.outputs.series)
+        for (int i = 0; i < 5; ++i)
+            if (s == names[i]) want_[i] = true;
+    if (!grid_.empty() && (want_[0] || want_[1] || want_[2] || want_[3] || want_[4])) R_.series.tau = grid_;
+    else grid_.clear();
+
+    // Start rules (MODEL.md "Motion").
+    t_ = 0.0;
+    phi_ = m_.x0;
+    v_ = m_.v0;
+    const double gs = fr_.Psi(m_.v0) * std::fabs(m_.omega1 - m_.v0);
+    const double e0 = cf_ ? pconst_ : cpl_->contact(0.0, z_.data(), gs);
+    open_ = e0 < 0.0 || (e0 == 0.0 && m_.h_U.slope(0.0) <= 0.0);
+    if (open_) log(EventKind::ContactLost);
+    const double p0 = open_ ? 0.0 : e0;
+    p_max_ = p0;
+    // p and θ at τ = 0 for the output grid
+    while (gi_ < grid_.size() && grid_[gi_] <= 0.0) {
+        record(0.0, phi_, v_, p0, 0.0, cpl_->wear(z_.data()));
+        ++gi_;
+    }
+    const bool imp = e.impacts;
+    if (imp && std::fabs(m_.x0) == 1.0 && m_.v0 * m_.x0 > 0.0) {
+        impact(m_.x0 > 0 ? +1 : -1);
+        return;
+    }
+    if (imp && m_.x0 == 1.0 && m_.v0 == 0.0) {
+        enter_rest_or_slip_at_plus_stop();
+        return;
+    }
+    if (m_.v0 == m_.omega1) {
+        const double cap = m_.static_capacity() * p0;
+        const double am = -w2_ * phi_ + cap, ap = -w2_ * phi_ - cap;
+        if (am > 0.0 && ap < 0.0) {
+            begin_stick();
+            return;
+        }
+        mode_ = Mode::Slip;
+        br_ = ap >= 0.0 ? Branch::C : Branch::B;
+        return;
+    }
+    mode_ = Mode::Slip;
+    double c0, c1;
+    fr_.linear_coeffs(fr_.branch(v_), c0, c1);
+    br_ = branch_for(v_, -w2_ * phi_ + (c0 + c1 * v_) * p0);
+}
+
+void Driver::enter_rest_or_slip_at_plus_stop() {
+    // At φ = +1 with v = 0 the slip velocity is ω1: kinetic friction Ψ(0)·p pushes into the stop.
+    phi_ = 1.0;
+    v_ = 0.0;
+    mode_ = Mode::Rest;  // for the pressure's sliding factor
+    const double p = cur_pressure(fr_.Psi(0.0) * m_.omega1);
+    const double F = -w2_ + fr_.Psi(0.0) * p;
+    if (F > 0.0) {
+        log(EventKind::RestBegin, +1, 0.0, 0.0);
+        marks_.push_back({t_, 'r', 1.0});
+        return;
+    }
+    mode_ = Mode::Slip;
+    br_ = fr_.branch(0.0, -1);
+}
+
+void Driver::begin_stick() {
+    if (!pr_.effects.stick) {
+        fail("stick_disabled: the trajectory reaches a stick phase at tau = " + fmtd(t_) + " but effects.stick = false");
+        return;
+    }
+    mode_ = Mode::Stick;
+    v_ = m_.omega1;
+    log(EventKind::StickBegin, 0, m_.omega1, m_.omega1);
+    marks_.push_back({t_, 's', phi_});
+}
+
+void Driver::impact(int stop) {
+    const double vminus = v_;
+    if (mode_ == Mode::Stick) {
+        log(EventKind::StickEnd);
+        mode_ = Mode::Slip;
+    }
+    const double vplus = -m_.k * vminus;
+    phi_ = stop;
+    v_ = vplus;
+    log(EventKind::Impact, stop, vminus, vplus);
+    ++impacts_;
+    energy_ += 0.5 * (1.0 - m_.k * m_.k) * vminus * vminus;
+    vimp_max_ = std::max(vimp_max_, std::fabs(vminus));
+    marks_.push_back({t_, stop > 0 ? '+' : '-', vminus});
+    if (failed_) return;
+    mode_ = Mode::Slip;
+    if (stop > 0 && std::fabs(vplus) < o_.chatter_speed) {
+        // Chatter: rebounds shrink geometrically while the net force presses into the stop.
+        const double psi0 = fr_.Psi(0.0);
+        mode_ = Mode::Rest;
+        const double p = cur_pressure(psi0 * m_.omega1);
+        mode_ = Mode::Slip;
+        const double F = -w2_ + psi0 * p;
+        if (F > 0.0 && (vplus == 0.0 || m_.k < 1.0)) {
+            double dt = 0.0;
+            const double u = std::fabs(vplus);
+            if (u > 0.0) {
+                // Near the stop, δ = 1 − φ obeys δ̈ = −F + β·δ̇ − ω0²δ with β = c1·p of the branch at v = 0.
+                // Flight time T(u) = (2u/F)(1 + cu/2) and return speed u(1 + cu), c = 2β/(3F), to O(u²);
+                // summing the rebounds u_{n+1} = k·u_n(1 + c·u_n) gives the accumulation time below
+                // (error O(u³/(1−k)³), far below round-off at the default chatter_speed).
+                double c0, c1;
+                fr_.linear_coeffs(fr_.branch(0.0, -1), c0, c1);
+                const double beta = c1 * p, c = 2.0 * beta / (3.0 * F), k = m_.k;
+                dt = (2.0 / F) * (u / (1.0 - k) + c * u * u * (k / ((1.0 - k) * (1.0 - k * k)) + 0.5 / (1.0 - k * k)));
+                ++impacts_;              // the accumulation counts once more
+                energy_ += 0.5 * u * u;  // all remaining kinetic energy is dissipated by the rebounds
+            }
+            mode_ = Mode::Rest;
+            v_ = 0.0;
+            const double t_acc = t_ + dt;
+            if (dt > 0.0) {
+                // The bush stays within u²/F of the stop: heating and wear proceed as at rest.
+                if (cf_) {
+                    Hit h = cf_rest(std::min(t_acc, T_));
+                    (void)h;
+                } else {
+                    rk_advance(std::min(t_acc, T_), /*events_on=*/false);
+                }
+                if (failed_) return;
+            }
+            if (t_acc < T_) {  // the rest begins at the accumulation time (t_ is there now)
+                log(EventKind::RestBegin, +1, u, 0.0);
+                marks_.push_back({t_, 'r', 1.0});
+            }
+            return;
+        }
+    }
+    // The rebound direction decides the branch at a kink (v⁺ pointing away from the stop).
+    br_ = fr_.branch(v_, v_ < 0 ? -1 : +1);
+    if (vplus == 0.0) {
+        // k = 0 at −1 (or at +1 with the force pulling away): leave with v = 0 in the direction of the force.
+        double c0, c1;
+        fr_.linear_coeffs(fr_.branch(0.0), c0, c1);
+        const double p = cur_pressure(fr_.Psi(0.0) * m_.omega1);
+        br_ = branch_for(0.0, -w2_ * phi_ + c0 * p);
+    }
+}
+
+void Driver::at_level(double level, int dir) {
+    if (level != m_.omega1) {
+        // A kink of the friction law: continue on the adjacent branch.
+        br_ = fr_.branch(level, dir);
+        v_ = level;
+        return;
+    }
+    v_ = m_.omega1;
+    const double p = cur_pressure(0.0);
+    const double cap = m_.static_capacity() * p;
+    const double am = -w2_ * phi_ + cap, ap = -w2_ * phi_ - cap;
+    if (am > 0.0 && ap < 0.0) {  // Filippov sliding mode: the forces on both sides point to v = ω1
+        begin_stick();
+        return;
+    }
+    if (dir > 0)
+        br_ = ap >= 0.0 ? Branch::C : Branch::B;
+    else
+        br_ = am <= 0.0 ? Branch::B : Branch::C;
+}
+
+void Driver::handle(const Hit& h) {
+    switch (h.kind) {
+        case HitKind::None: return;
+        case HitKind::StopPlus: impact(+1); return;
+        case HitKind::StopMinus: impact(-1); return;
+        case HitKind::Level: at_level(h.level, h.dir); return;
+        case HitKind::Release: {
+            log(EventKind::StickEnd, 0, m_.omega1, m_.omega1);
+            mode_ = Mode::Slip;
+            v_ = m_.omega1;
+            br_ = w2_ * phi_ > 0.0 ? Branch::B : Branch::C;
+            return;
+        }
+        case HitKind::RestRelease: {
+            log(EventKind::RestEnd, +1, 0.0, 0.0);
+            mode_ = Mode::Slip;
+            phi_ = 1.0;
+            v_ = 0.0;
+            br_ = fr_.branch(0.0, -1);
+            return;
+        }
+        case HitKind::ContactOpen: {
+            open_ = true;
+            log(EventKind::ContactLost);
+            if (mode_ == Mode::Stick) {
+                log(EventKind::StickEnd, 0, m_.omega1, m_.omega1);
+                mode_ = Mode::Slip;
+                br_ = phi_ > 0.0 ? Branch::B : Branch::C;
+            } else if (mode_ == Mode::Rest) {
+                log(EventKind::RestEnd, +1, 0.0, 0.0);
+                mode_ = Mode::Slip;
+                br_ = fr_.branch(0.0, -1);
+            }
+            return;
+        }
+        case HitKind::ContactClose: {
+            open_ = false;
+            log(EventKind::ContactRegained);
+            return;
+        }
+    }
+}
+
+// ---- closed-form path ---------------------------------------------------------------------------
+
+namespace {
+// A turning point within this distance of a stop (or of a velocity level) is a touch: the event
+// is placed at the turning point itself. Root finding there is ill-conditioned (a round-off change
+// δ in φ moves the crossing by √δ), while the touch is the stable answer: the impact has v ≈ 0.
+constexpr double kGraze = 1e-14;
+
+// First root of g on (0, H] with g(l) < 0 ≤ g(r) on a monotone interval between critical points.
+template <class G>
+double first_root(G&& g, const std::vector<double>& crit, double H, double limit, long& evals) {
+    double l = 0.0, gl = g(0.0);
+    ++evals;
+    for (std::size_t i = 0; i <= crit.size(); ++i) {
+        double r = i < crit.size() ? std::min(crit[i], H) : H;
+        if (l >= limit) break;
+        if (r <= l) continue;
+        const double gr = g(r);
+        ++evals;
+        if (gl < 0.0 && i < crit.size() && r < H && std::fabs(gr) <= kGraze) return r;  // touch
+        if (gl < 0.0 && gr >= 0.0) {
+            int it = 0;
+            const double root = detail::bracket_root(g, l, gl, r, gr, it);
+            evals += it;
+            return root;
+        }
+        l = r;
+        gl = gr;
+        if (r >= H) break;
+    }
+    return kInf;
+}
+}  // namespace
+
+Hit Driver::cf_slip(double tmax) {
+    const double p = pressure_at(t_, nullptr, 0.0);
+    double c0, c1;
+    fr_.linear_coeffs(br_, c0, c1);
+    const LinearFlow L(w2_, c1 * p, c0 * p, phi_, v_);
+    const double H = std::min(tmax - t_, L.max_segment());
+    L.zeros_velocity(H, zv_);
+    L.zeros_acceleration(H, za_);
+    long ev = 0;
+    double best = kInf;
+    Hit hit;
+    if (pr_.effects.impacts) {
+        const double phi0 = phi_;
+        const double sp = first_root([&](double s) { return (phi0 - 1.0) + L.dphi(s); }, zv_, H, best, ev);
+        if (sp < best) {
+            best = sp;
+            hit = {HitKind::StopPlus};
+        }
+        const double sm = first_root([&](double s) { return (-1.0 - phi0) - L.dphi(s); }, zv_, H, best, ev);
+        if (sm < best) {
+            best = sm;
+            hit = {HitKind::StopMinus};
+        }
+    }
+    struct Lv {
+        double level;
+        int dir;
+    } lv[2];
+    int nl = 0;
+    switch (br_) {
+        case Branch::A: lv[nl++] = {fr_.v_low(), +1}; break;
+        case Branch::B: lv[nl++] = {m_.omega1, +1}; lv[nl++] = {fr_.v_low(), -1}; break;
+        case Branch::C: lv[nl++] = {m_.omega1, -1}; lv[nl++] = {fr_.v_high(), +1}; break;
+        case Branch::D: lv[nl++] = {fr_.v_high(), -1}; break;
+    }
+    for (int i = 0; i < nl; ++i) {
+        const double lev = lv[i].level;
+        const int d = lv[i].dir;
+        const double s = first_root([&](double x) { return d * (L.velocity(x) - lev); }, za_, H, best, ev);
+        if (s < best) {
+            best = s;
+            hit = {HitKind::Level, lev, d};
+        }
+    }
+    const double s = best < kInf ? best : H;
+    // outputs on (t, t + s]
+    const double wear = 0.0;
+    while (gi_ < grid_.size() && grid_[gi_] <= t_ + s) {
+        double d, vv, a;
+        L.eval(grid_[gi_] - t_, d, vv, a);
+        record(grid_[gi_], phi_ + d, vv, p, 0.0, wear);
+        ++gi_;
+    }
+    for (double zt : zv_)
+        if (zt < s && L.acceleration(zt) < 0.0) marks_.push_back({t_ + zt, 'm', phi_ + L.dphi(zt)});
+    double d, vv, a;
+    L.eval(s, d, vv, a);
+    ev += 1 + static_cast<long>(zv_.size() + za_.size());
+    R_.work.rhs_evals += ev;
+    ++R_.work.steps;
+    int_p_ += p * s;
+    sample_extrema(p, 0.0);
+    t_ = (s == H && H == tmax - t_) ? tmax : t_ + s;
+    phi_ += d;
+    v_ = vv;
+    switch (hit.kind) {
+        case HitKind::StopPlus: phi_ = 1.0; break;
+        case HitKind::StopMinus: phi_ = -1.0; break;
+        case HitKind::Level: v_ = hit.level; break;
+        default: break;
+    }
+    if (!std::isfinite(phi_) || !std::isfinite(v_)) fail("non_finite: state at tau = " + fmtd(t_));
+    return hit;
+}
+
+Hit Driver::cf_stick(double tmax) {
+    const double p = pressure_at(t_, nullptr, 0.0);
+    const double cap = m_.static_capacity() * p;
+    double s_rel = kInf, s_stop = kInf;
+    if (w2_ > 0.0) s_rel = std::max(0.0, (cap / w2_ - phi_) / m_.omega1);
+    if (pr_.effects.impacts) s_stop = std::max(0.0, (1.0 - phi_) / m_.omega1);
+    const double s = std::min({tmax - t_, s_rel, s_stop});
+    while (gi_ < grid_.size() && grid_[gi_] <= t_ + s) {
+        record(grid_[gi_], phi_ + m_.omega1 * (grid_[gi_] - t_), m_.omega1, p, 0.0, 0.0);
+        ++gi_;
+    }
+    stick_time_ += s;
+    int_p_ += p * s;
+    sample_extrema(p, 0.0);
+    ++R_.work.steps;
+    ++R_.work.rhs_evals;
+    t_ = s == tmax - t_ ? tmax : t_ + s;
+    phi_ += m_.omega1 * s;
+    Hit hit;
+    if (s == s_stop && s_stop <= s_rel) {
+        phi_ = 1.0;
+        hit = {HitKind::StopPlus};
+    } else if (s == s_rel) {
+        phi_ = cap / w2_;
+        hit = {HitKind::Release};
+    }
+    return hit;
+}
+
+Hit Driver::cf_rest(double tmax) {
+    const double p = pressure_at(t_, nullptr, 0.0);
+    const double s = tmax - t_;
+    while (gi_ < grid_.size() && grid_[gi_] <= tmax) {
+        record(grid_[gi_], 1.0, 0.0, p, 0.0, 0.0);
+        ++gi_;
+    }
+    rest_time_ += s;
+    int_p_ += p * s;
+    sample_extrema(p, 0.0);
+    ++R_.work.steps;
+    t_ = tmax;
+    return {};
+}
+
+// ---- Runge–Kutta path ---------------------------------------------------------------------------
+
+void Driver::rhs(double t, const double* y, double* dy, double phiref) const {
+    const double* z = y + 3;
+    double* dz = dy + 3;
+    const double phi = phiref + y[0];
+    const double v = y[1];
+    switch (mode_) {
+        case Mode::Slip: {
+            double c0, c1;
+            fr_.linear_coeffs(br_, c0, c1);
+            const double ff = c0 + c1 * v;  // sgn(ω1 − v)·Ψ(v) on this branch
+            const double sgn = (br_ == Branch::A || br_ == Branch::B) ? 1.0 : -1.0;
+            const double slip = sgn * (m_.omega1 - v);
+            const double g = sgn * ff * slip;
+            const double p = open_ ? 0.0 : cpl_->contact(t, z, g);
+            dy[0] = v;
+            dy[1] = -w2_ * phi + ff * p;
+            dy[2] = p;
+            if (nz_) cpl_->rhs(t, z, g, p, slip, dz);
+            return;
+        }
+        case Mode::Stick: {
+            const double p = open_ ? 0.0 : cpl_->contact(t, z, 0.0);
+            dy[0] = m_.omega1;
+            dy[1] = 0.0;
+            dy[2] = p;
+            if (nz_) cpl_->rhs(t, z, 0.0, p, 0.0, dz);
+            return;
+        }
+        case Mode::Rest: {
+            const double g = fr_.Psi(0.0) * m_.omega1;
+            const double p = open_ ? 0.0 : cpl_->contact(t, z, g);
+            dy[0] = 0.0;
+            dy[1] = 0.0;
+            dy[2] = p;
+            if (nz_) cpl_->rhs(t, z, g, p, m_.omega1, dz);
+            return;
+        }
+    }
+}
+
+double Driver::next_breakpoint(double t) const {
+    auto it = std::upper_bound(bps_.begin(), bps_.end(), t);
+    return it == bps_.end() ? kInf : *it;
+}
+
+void Driver::rk_record(double ta, double tb, double phiref, bool include_end) {
+    // Grid outputs on (ta, tb] and extrema sampled at the sub-sample points.
+    double* b = buf_.data();
+    auto state_at = [&](double t, double& phi, double& v, double& p, double& th) {
+        rk_.dense_all(t, b);
+        phi = phiref + b[0];
+        v = b[1];
+        const double g = g_of_mode(v);
+        p = open_ ? 0.0 : std::max(0.0, cpl_->contact(t, b + 3, g));
+        th = cpl_->theta(t, b + 3, g, p);
+    };
+    double phi, v, p, th;
+    while (gi_ < grid_.size() && (grid_[gi_] < tb || (include_end && grid_[gi_] <= tb))) {
+        state_at(grid_[gi_], phi, v, p, th);
+        record(grid_[gi_], phi, v, p, th, cpl_->wear(b + 3));
+        ++gi_;
+    }
+    for (int j = 1; j <= kSub; ++j) {
+        const double t = ta + (tb - ta) * j / kSub;
+        state_at(t, phi, v, p, th);
+        sample_extrema(p, th);
+    }
+}
+
+Hit Driver::rk_find_event(double ta, double tb, double phiref, double& te) {
+    // All times below are offsets from ta (the start of the step), te too.
+    te = kInf;
+    Hit hit;
+    double* b = buf_.data();
+    long& ev = R_.work.rhs_evals;
+    // On the dense output the touch tolerance is the integration tolerance: the state is only
+    // known to about atol + rtol.
+    const double graze = std::max(kGraze, 10.0 * (o_.atol + o_.rtol));
+    const double H = tb - ta, hs = H / kSub;
+    double ts[kSub + 1];
+    for (int j = 0; j <= kSub; ++j) ts[j] = hs * j;
+    ts[kSub] = H;
+
+    // Candidate function g with g(l) < 0 ≤ g(r) at the event; crit: extra points (extrema) to insert.
+    auto scan = [&](auto&& g, const std::vector<double>& crit, HitKind kind, double level, int dir) {
+        // merge sub-sample points and critical points
+        double pts[80];
+        bool is_crit[80];
+        int n = 0;
+        std::size_t ci = 0;
+        for (int j = 0; j <= kSub; ++j) {
+            while (ci < crit.size() && crit[ci] < ts[j] && n < 60) {
+                is_crit[n] = true;
+                pts[n++] = crit[ci++];
+            }
+            is_crit[n] = false;
+            pts[n++] = ts[j];
+        }
+        double l = pts[0], gl = g(l);
+        for (int j = 1; j < n; ++j) {
+            const double r = pts[j];
+            if (r <= l) continue;
+            if (l >= te) return;
+            const double gr = g(r);
+            if (gl < 0.0 && is_crit[j] && std::fabs(gr) <= graze) {  // a touch at a turning point
+                if (r < te) {
+                    te = r;
+                    hit = {kind, level, dir};
+                }
+                return;
+            }
+            if (gl < 0.0 && gr >= 0.0) {
+                int it = 0;
+                const double root = detail::bracket_root(g, l, gl, r, gr, it);
+                ev += it;
+                if (root < te) {
+                    te = root;
+                    hit = {kind, level, dir};
+                }
+                return;
+            }
+            l = r;
+            gl = gr;
+        }
+    };
+    // zeros of a component's value (comp 1: v) or derivative inside the step, from sign changes
+    auto zeros = [&](bool derivative, std::vector<double>& out) {
+        out.clear();
+        auto f = [&](double t) {
+            double d;
+            const double v = rk_.dense_off(1, t, &d);
+            return derivative ? d : v;
+        };
+        double l = ts[0], fl = f(l);
+        for (int j = 1; j <= kSub; ++j) {
+            const double r = ts[j], fr = f(r);
+            if ((fl < 0.0 && fr >= 0.0) || (fl > 0.0 && fr <= 0.0)) {
+                const double s = fl < 0.0 ? 1.0 : -1.0;
+                int it = 0;
+                out.push_back(detail::bracket_root([&](double t) { return s * f(t); }, l, s * fl, r, s * fr, it));
+                ev += it;
+            }
+            l = r;
+            fl = fr;
+        }
+    };
+
+    auto contact_g = [&](double t) {
+        rk_.dense_all_off(t, b);
+        const double e = cpl_->contact(ta + t, b + 3, g_of_mode(b[1]));
+        return open_ ? e : -e;  // closed: event when e ≤ 0; open: when e ≥ 0
+    };
+    const bool contact_varies = !(nz_ == 0 && m_.h_U.is_constant());
+
+    if (mode_ == Mode::Slip) {
+        zeros(false, zv_);
+        zeros(true, za_);
+        if (pr_.effects.impacts) {
+            scan([&](double t) { return (phiref - 1.0) + rk_.dense_off(0, t); }, zv_, HitKind::StopPlus, 0, 0);
+            scan([&](double t) { return (-1.0 - phiref) - rk_.dense_off(0, t); }, zv_, HitKind::StopMinus, 0, 0);
+        }
+        struct Lv {
+            double level;
+            int dir;
+        } lv[2];
+        int nl = 0;
+        switch (br_) {
+            case Branch::A: lv[nl++] = {fr_.v_low(), +1}; break;
+            case Branch::B: lv[nl++] = {m_.omega1, +1}; lv[nl++] = {fr_.v_low(), -1}; break;
+            case Branch::C: lv[nl++] = {m_.omega1, -1}; lv[nl++] = {fr_.v_high(), +1}; break;
+            case Branch::D: lv[nl++] = {fr_.v_high(), -1}; break;
+        }
+        for (int i = 0; i < nl; ++i) {
+            const double lev = lv[i].level;
+            const int d = lv[i].dir;
+            scan([&](double t) { return d * (rk_.dense_off(1, t) - lev); }, za_, HitKind::Level, lev, d);
+        }
+        if (contact_varies) scan(contact_g, {}, open_ ? HitKind::ContactClose : HitKind::ContactOpen, 0, 0);
+        // turning points (maxima of φ) before the event, for the classifier
+        for (double zt : zv_) {
+            double d;
+            rk_.dense_off(1, zt, &d);
+            if (zt < te && zt > 0.0 && d < 0.0) marks_.push_back({ta + zt, 'm', phiref + rk_.dense_off(0, zt)});
+        }
+    } else if (mode_ == Mode::Stick) {
+        if (pr_.effects.impacts)
+            scan([&](double t) { return (phiref - 1.0) + rk_.dense_off(0, t); }, {}, HitKind::StopPlus, 0, 0);
+        if (!open_)
+            scan(
+                [&](double t) {
+                    rk_.dense_all_off(t, b);
+                    const double p = cpl_->contact(ta + t, b + 3, 0.0);
+                    return std::fabs(w2_ * (phiref + b[0])) - m_.static_capacity() * std::max(p, 0.0);
+                },
+                {}, HitKind::Release, 0, 0);
+        if (contact_varies) scan(contact_g, {}, open_ ? HitKind::ContactClose : HitKind::ContactOpen, 0, 0);
+    } else {
+        if (!open_)
+            scan(
+                [&](double t) {
+                    rk_.dense_all_off(t, b);
+                    const double g = fr_.Psi(0.0) * m_.omega1;
+                    const double p = cpl_->contact(ta + t, b + 3, g);
+                    return w2_ - fr_.Psi(0.0) * std::max(p, 0.0);
+                },
+                {}, HitKind::RestRelease, 0, 0);
+        if (contact_varies) scan(contact_g, {}, open_ ? HitKind::ContactClose : HitKind::ContactOpen, 0, 0);
+    }
+    return hit;
+}
+
+Hit Driver::rk_advance(double tmax, bool events_on) {
+    const double phiref = phi_;
+    const int n = 3 + nz_;
+    y_[0] = 0.0;
+    y_[1] = v_;
+    y_[2] = 0.0;
+    for (int i = 0; i < nz_; ++i) y_[static_cast<std::size_t>(3 + i)] = z_[static_cast<std::size_t>(i)];
+    auto f = [&](double t, const double* y, double* dy) { rhs(t, y, dy, phiref); };
+    f(t_, y_.data(), f0_.data());
+    ++R_.work.rhs_evals;
+    const double hmax = std::min(o_.h_max, cpl_->max_step());
+    if (!(h_ > 0.0)) h_ = std::min(hmax, 1e-3);
+    double t = t_;
+    const double t_start = t_;
+    bool rejected = false;
+    Hit hit;
+    auto commit = [&](double tn, const double* y) {
+        t_ = tn;
+        phi_ = phiref + y[0];
+        v_ = y[1];
+        int_p_ += y[2];
+        for (int i = 0; i < nz_; ++i) z_[static_cast<std::size_t>(i)] = y[3 + i];
+        if (mode_ == Mode::Stick) {
+            stick_time_ += tn - t_start;
+            v_ = m_.omega1;
+        } else if (mode_ == Mode::Rest) {
+            rest_time_ += tn - t_start;
+            phi_ = 1.0;
+            v_ = 0.0;
+        }
+    };
+    for (;;) {
+        if (R_.work.steps >= o_.max_steps) {
+            fail("step_cap: more than " + std::to_string(o_.max_steps) + " steps by tau = " + fmtd(t));
+            commit(t, y_.data());
+            return {};
+        }
+        const double tend = std::min(tmax, next_breakpoint(t));
+        double h = o_.fixed_step > 0.0 ? o_.fixed_step : std::min(h_, hmax);
+        bool last = false;
+        if (t + h >= tend || t + 1.01 * h > tend) {
+            h = tend - t;
+            last = true;
+        }
+        if (!(h > 0.0)) {  // already at tend
+            t = tend;
+            if (t >= tmax) {
+                commit(t, y_.data());
+                return {};
+            }
+            f(t, y_.data(), f0_.data());
+            continue;
+        }
+        double err = rk_.step(f, t, y_.data(), f0_.data(), h, o_.rtol, o_.atol, y1_.data());
+        if (o_.fixed_step > 0.0 && std::isfinite(err)) err = 0.0;  // fixed steps: accept every finite step
+        if (!(err <= 1.0)) {
+            ++R_.work.rejected_steps;
+            if (!std::isfinite(err)) {
+                h_ = 0.25 * h;
+            } else {
+                h_ = h * Dop853::factor(err, true);
+            }
+            rejected = true;
+            if (h_ < 1e-14 * std::max(1.0, std::fabs(t))) {
+                fail("step_size_underflow: h = " + fmtd(h_) + " at tau = " + fmtd(t));
+                commit(t, y_.data());
+                return {};
+            }
+            continue;
+        }
+        ++R_.work.steps;
+        f(t + h, y1_.data(), f1_.data());
+        rk_.prepare_dense(f, t, y_.data(), f0_.data(), h, y1_.data(), f1_.data());
+        double se = kInf;  // offset of the event from t
+        if (events_on) hit = rk_find_event(t, t + h, phiref, se);
+        const double te = hit.kind != HitKind::None ? t + se : kInf;
+        const double tb = hit.kind != HitKind::None ? te : t + h;
+        const double* yb = y1_.data();
+        if (hit.kind != HitKind::None) {
+            // Redo the step exactly to the event, so its state has the integrator's accuracy.
+            const double he = se;
+            double e2 = 0.0;
+            if (he > 0.0) {
+                e2 = rk_.step(f, t, y_.data(), f0_.data(), he, o_.rtol, o_.atol, ye_.data());
+                if (o_.fixed_step > 0.0) e2 = 0.0;
+                ++R_.work.steps;
+            }
+            if (!(he > 0.0)) {
+                for (int i = 0; i < n; ++i) ye_[static_cast<std::size_t>(i)] = y_[static_cast<std::size_t>(i)];
+            } else if (!(e2 <= 1.0)) {
+                rk_.dense_all_off(se, ye_.data());
+            }
+            yb = ye_.data();
+        }
+        rk_record(t, tb, phiref, true);
+        if (cpl_) {
+            auto Q = [&](double tau) {
+                double* b = buf_.data();
+                rk_.dense_all(tau, b);
+                const double g = g_of_mode(b[1]);
+                const double p = open_ ? 0.0 : std::max(0.0, cpl_->contact(tau, b + 3, g));
+                return g * p;
+            };
+            cpl_->accept_step(t, tb, Q, yb + 3);
+        }
+        for (int i = 0; i < n; ++i)
+            if (!std::isfinite(yb[i])) {
+                fail("non_finite: state component " + std::to_string(i) + " at tau = " + fmtd(tb));
+                commit(t, y_.data());
+                return {};
+            }
+        if (hit.kind != HitKind::None) {
+            commit(te, yb);
+            if (!last) h_ = h;
+            switch (hit.kind) {
+                case HitKind::StopPlus: phi_ = 1.0; break;
+                case HitKind::StopMinus: phi_ = -1.0; break;
+                case HitKind::Level: v_ = hit.level; break;
+                default: break;
+            }
+            return hit;
+        }
+        t = last ? tend : t + h;
+        std::swap(y_, y1_);
+        std::swap(f0_, f1_);
+        if (!last) h_ = h * Dop853::factor(err, rejected);  // a step cut short at tend keeps the old h
+        rejected = false;
+        if (t >= tmax) {
+            commit(tmax, y_.data());
+            return {};
+        }
+        if (last) f(t, y_.data(), f0_.data());  // a breakpoint: the right-hand side has a kink here
+    }
+}
+
+// ------------------------------------------------------------------------------------------------
+
+SampleResult Driver::run() {
+    const auto t0 = std::chrono::steady_clock::now();
+    const std::string bad = model::check_sample(m_);
+    if (!bad.empty()) {
+        fail(bad);
+    } else if (!(T_ > 0.0) || !std::isfinite(T_)) {
+        fail("invalid_horizon: " + fmtd(T_));
+    } else {
+        init();
+    }
+    while (!failed_ && t_ < T_) {
+        Hit h;
+        if (cf_) {
+            switch (mode_) {
+                case Mode::Slip: h = cf_slip(T_); break;
+                case Mode::Stick: h = cf_stick(T_); break;
+                case Mode::Rest: h = cf_rest(T_); break;
+            }
+        } else {
+            h = rk_advance(T_);
+        }
+        if (failed_) break;
+        handle(h);
+    }
+    // Fill any grid points not reached (a failed sample): NaN.
+    while (gi_ < grid_.size()) {
+        record(grid_[gi_], NAN, NAN, NAN, NAN, NAN);
+        ++gi_;
+    }
+    auto& s = R_.scalars;
+    if (cpl_) {
+        const double g = g_of_mode(v_);
+        const double pf = pressure_at(std::min(t_, T_), z_.data(), g);
+        s.p_final = open_ ? 0.0 : std::max(0.0, pf);
+        s.theta_final = cpl_->theta(t_, z_.data(), g, s.p_final);
+        s.wear_final = cpl_->wear(z_.data());
+        sample_extrema(s.p_final, s.theta_final);
+    }
+    s.p_max = p_max_;
+    s.p_mean = int_p_ / T_;
+    s.theta_max = theta_max_;
+    s.impacts = static_cast<double>(impacts_);
+    s.v_impact_max = vimp_max_;
+    s.impact_energy = energy_;
+    s.stick_fraction = stick_time_ / T_;
+    s.rest_fraction = rest_time_ / T_;
+    EndState end;
+    end.failed = failed_;
+    end.contact_open = open_;
+    end.resting = mode_ == Mode::Rest;
+    R_.orbit = classify(marks_, T_, pr_.classify, end);
+    s.period = R_.orbit.period;
+    s.cost = static_cast<double>(R_.work.steps + R_.work.events);
+    R_.work.rhs_evals += rk_.evals() + (cpl_ ? cpl_->work() : 0);
+    R_.work.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    return std::move(R_);
+}
+
+}  // namespace
+
+SampleResult solve(const Problem& problem) {
+    try {
+        Driver d(problem);
+        return d.run();
+    } catch (const std::exception& e) {
+        // Configuration problems that slipped past validation (e.g. heat options): never throw per sample.
+        SampleResult r;
+        r.status = Status::Failed;
+        r.reason = std::string("exception: ") + e.what();
+        r.orbit.cls = OrbitClass::failed;
+        return r;
+    }
+}
+
+}  // namespace tribomc::solver
