@@ -8,6 +8,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <stdexcept>
 #include <string>
 
@@ -79,12 +80,15 @@ Moments moments(std::span<const double> xs) {
 }
 
 void merge_moments_flat(const double* in, double* inout, std::size_t n) {
+    // memcpy (not a reinterpret_cast) between the doubles and the struct: well-defined for a
+    // trivially copyable type, and the compiler turns it into plain loads and stores.
+    constexpr std::size_t bytes = sizeof(Moments);
     for (std::size_t j = 0; j < n; ++j) {
         Moments a, b;
-        std::copy_n(inout + j * kMomentsDoubles, kMomentsDoubles, reinterpret_cast<double*>(&a));
-        std::copy_n(in + j * kMomentsDoubles, kMomentsDoubles, reinterpret_cast<double*>(&b));
+        std::memcpy(static_cast<void*>(&a), inout + j * kMomentsDoubles, bytes);
+        std::memcpy(static_cast<void*>(&b), in + j * kMomentsDoubles, bytes);
         a.merge(b);
-        std::copy_n(reinterpret_cast<const double*>(&a), kMomentsDoubles, inout + j * kMomentsDoubles);
+        std::memcpy(inout + j * kMomentsDoubles, &a, bytes);
     }
 }
 

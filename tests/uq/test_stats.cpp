@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <numeric>
 #include <random>
 #include <vector>
@@ -131,7 +132,14 @@ TEST_CASE("Moments merge with empty parts and keeps NaN counts", "[stats][moment
 TEST_CASE("merge_moments_flat reduces arrays of Moments laid out as doubles", "[stats][moments]") {
     std::vector<Moments> a = {moments(std::vector<double>{1, 2, 3}), moments(std::vector<double>{10})};
     std::vector<Moments> b = {moments(std::vector<double>{4, 5}), moments(std::vector<double>{20, 30})};
-    merge_moments_flat(reinterpret_cast<const double*>(b.data()), reinterpret_cast<double*>(a.data()), 2);
+    // What an MPI reduction sees: flat buffers of 2 × kMomentsDoubles doubles.
+    std::vector<double> fa(2 * kMomentsDoubles), fb(2 * kMomentsDoubles);
+    std::memcpy(fa.data(), a.data(), sizeof(Moments) * 2);
+    std::memcpy(fb.data(), b.data(), sizeof(Moments) * 2);
+    CHECK(fa[0] == 3.0);  // count first
+    CHECK(fa[1] == 2.0);  // then mean
+    merge_moments_flat(fb.data(), fa.data(), 2);
+    std::memcpy(static_cast<void*>(a.data()), fa.data(), sizeof(Moments) * 2);
     CHECK(a[0].count == 5.0);
     CHECK_THAT(a[0].mean, WithinRel(3.0, 1e-15));
     CHECK_THAT(a[0].m2, WithinRel(10.0, 1e-15));
