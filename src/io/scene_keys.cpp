@@ -1,0 +1,710 @@
+// The key tables of the scene parser: one table per section, one entry per key, with its type,
+// allowed values, one line of documentation, a reader and a writer (docs/scenes.md has the
+// same rows; tests/io check that they agree). Adding a key is adding one entry here and one
+// row there.
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <limits>
+
+#include "scene_keys.hpp"
+#include "toml_util.hpp"
+#include "tribomc/model/errors.hpp"
+#include "tribomc/model/ranges.hpp"
+#include "tribomc/solver/result.hpp"
+
+namespace tribomc::io::detail {
+
+namespace {
+
+using model::ModelKind;
+using model::Params;
+using solver::ClassifyOptions;
+using solver::OutputOptions;
+using solver::SolverOptions;
+
+constexpr long long kMaxLong = std::numeric_limits<long long>::max();
+
+// ---- key factories ---------------------------------------------------------------------------
+// `field` is a callable T& -> X& selecting the member. Writers take a const T; they call `field`
+// on a const_cast copy-free reference, which only reads.
+
+template <class T, class F>
+Key<T> real_key(std::string name, F field, Range r, std::string doc, std::string allowed = "") {
+    Key<T> k;
+    k.name = std::move(name);
+    k.type = "float";
+    k.allowed = allowed.empty() ? r.text(k.name) : allowed;
+    k.doc = std::move(doc);
+    k.read = [field, r, allowed = k.allowed](T& t, const toml::node& n, const std::string& path, const Scene&) {
+        field(t) = read_real(n, path, r, allowed);
+    };
+    k.write = [field, name = k.name](const T& t, toml::table& out) {
+        out.insert_or_assign(name, static_cast<double>(field(const_cast<T&>(t))));
+    };
+    return k;
+}
+
+template <class T, class F>
+Key<T> int_key(std::string name, F field, long long lo, long long hi, std::string doc) {
+    Key<T> k;
+    k.name = std::move(name);
+    k.type = "integer";
+    k.allowed = hi == kMaxLong ? fmt::format("{} >= {}", k.name, lo) : fmt::format("{} <= {} <= {}", lo, k.name, hi);
+    k.doc = std::move(doc);
+    k.read = [field, lo, hi, allowed = k.allowed](T& t, const toml::node& n, const std::string& path, const Scene&) {
+        using X = std::remove_reference_t<decltype(field(t))>;
+        field(t) = static_cast<X>(read_int(n, path, lo, hi, allowed));
+    };
+    k.write = [field, name = k.name](const T& t, toml::table& out) {
+        out.insert_or_assign(name, static_cast<std::int64_t>(field(const_cast<T&>(t))));
+    };
+    return k;
+}
+
+template <class T, class F>
+Key<T> bool_key(std::string name, F field, std::string doc) {
+    Key<T> k;
+    k.name = std::move(name);
+    k.type = "boolean";
+    k.allowed = "true, false";
+    k.doc = std::move(doc);
+    k.read = [field](T& t, const toml::node& n, const std::string& path, const Scene&) { field(t) = read_bool(n, path); };
+    k.write = [field, name = k.name](const T& t, toml::table& out) {
+        out.insert_or_assign(name, static_cast<bool>(field(const_cast<T&>(t))));
+    };
+    return k;
+}
+
+template <class T, class E, class F>
+Key<T> choice_key(std::string name, F field, std::vector<std::pair<std::string, E>> choices, std::string doc) {
+    Key<T> k;
+    std::vector<std::string> names;
+    for (const auto& c : choices) names.push_back(c.first);
+    k.name = std::move(name);
+    k.type = "string";
+    k.allowed = quoted_list(names);
+    k.doc = std::move(doc);
+    k.read = [field, choices, names](T& t, const toml::node& n, const std::string& path, const Scene&) {
+        const std::string s = read_name(n, path, names);
+        for (const auto& c : choices)
+            if (c.first == s) field(t) = c.second;
+    };
+    k.write = [field, choices, name = k.name](const T& t, toml::table& out) {
+        for (const auto& c : choices)
+            if (c.second == field(const_cast<T&>(t))) out.insert_or_assign(name, c.first);
+    };
+    return k;
+}
+
+toml::array real_array(const std::vector<double>& v) {
+    toml::array a;
+    for (double x : v) a.push_back(x);
+    return a;
+}
+
+template <class I>
+toml::array int_array(const std::vector<I>& v) {
+    toml::array a;
+    for (I x : v) a.push_back(static_cast<std::int64_t>(x));
+    return a;
+}
+
+toml::array string_array(const std::vector<std::string>& v) {
+    toml::array a;
+    for (const auto& x : v) a.push_back(x);
+    return a;
+}
+
+// An integer or a list of 1..max_len integers in [lo, hi] (design.points, regime.bins).
+std::vector<int> read_int_list(const toml::node& n, const std::string& path, long long lo, long long hi,
+                               std::size_t max_len, const std::string& allowed) {
+    std::vector<int> out;
+    if (n.is_array()) {
+        const auto& a = *n.as_array();
+        if (a.empty() || a.size() > max_len)
+            throw ConfigError(path, value_text(n), allowed, fmt::format("{} entries", a.size()));
+        for (std::size_t i = 0; i < a.size(); ++i)
+            out.push_back(static_cast<int>(read_int(*a.get(i), fmt::format("{}[{}]", path, i), lo, hi, allowed)));
+    } else {
+        out.push_back(static_cast<int>(read_int(n, path, lo, hi, allowed)));
+    }
+    return out;
+}
+
+// ---- [model] -----------------------------------------------------------------------------------
+
+constexpr unsigned bit(ModelKind k) { return 1u << static_cast<unsigned>(k); }
+constexpr unsigned kBush = bit(ModelKind::Bush);
+constexpr unsigned kTestModels = bit(ModelKind::Ishigami) | bit(ModelKind::GFunction);
+
+// One line per canonical parameter (MODEL.md). A parameter added to model::scalar_param_names()
+// without a line here is reported by the docs test.
+std::string param_doc(const std::string& name) {
+    static const std::vector<std::pair<std::string, std::string>> docs = {
+        {"eps", "slope of the velocity-weakening friction law, eps = mu0/omega1"},
+        {"omega1", "shaft speed omega1"},
+        {"omega0_sq", "spring stiffness omega0^2"},
+        {"eta0", "where the friction law saturates, eta0 = (V0 - Vmin)/V0"},
+        {"k", "coefficient of restitution at the stops"},
+        {"gamma1", "strength of frictional heating (0: no heating)"},
+        {"kw", "Archard wear constant k^w (0: no wear)"},
+        {"Bi", "Biot number of the shaft surface"},
+        {"omega_t", "ratio of the mechanical to the thermal time scale, t*/t_T"},
+        {"x0", "initial angle phi(0); the stops are at -1 and +1"},
+        {"v0", "initial angular velocity phi'(0)"},
+    };
+    for (const auto& [n, d] : docs)
+        if (n == name) return d;
+    return "";
+}
+
+std::string param_allowed(const std::string& name) {
+    std::string a = model::param_range(name).allowed;
+    if (name == "eps" || name == "omega1" || name == "eta0")
+        a += "; and 1 + eps*omega1*min(eta0, 0) > 0 (friction never negative)";
+    return a;
+}
+
+Key<Params> param_key(const std::string& name) {
+    Key<Params> k;
+    k.name = name;
+    k.type = "float";
+    k.allowed = param_allowed(name);
+    k.doc = param_doc(name);
+    k.mask = kBush;
+    k.read = [name, allowed = model::param_range(name).allowed](Params& p, const toml::node& n, const std::string& path,
+                                                                const Scene&) {
+        model::set_param(p, name, read_real(n, path, any_finite(), allowed));  // ranges: model::validate
+    };
+    k.write = [name](const Params& p, toml::table& out) { out.insert_or_assign(name, model::get_param(p, name)); };
+    return k;
+}
+
+const char* kHuAllowed = "1.0 (unit step), a constant, { ramp = tau_r > 0 }, or { times = [..], values = [..] } "
+                         "(times >= 0 strictly increasing)";
+
+void read_h_U(Params& p, const toml::node& n, const std::string& path, const Scene&) {
+    model::LoadHistory h;
+    if (n.is_number()) {
+        const double c = read_real(n, path, any_finite(), kHuAllowed);
+        if (c != 1.0) {  // a constant load other than the unit step: a one-point table
+            h.kind = model::LoadHistory::Kind::Table;
+            h.times = {0.0};
+            h.values = {c};
+        }
+    } else if (const auto* t = n.as_table()) {
+        check_known(*t, path, {"ramp", "times", "values"});
+        const bool ramp = t->contains("ramp"), table = t->contains("times") || t->contains("values");
+        if (ramp == table)
+            throw ConfigError(path, value_text(n), kHuAllowed,
+                              ramp ? "give ramp or times/values, not both" : "needs ramp, or times and values");
+        if (ramp) {
+            h.kind = model::LoadHistory::Kind::Ramp;
+            h.ramp = read_real(*t->get("ramp"), path + ".ramp", gt(0.0), "ramp > 0 (the rise time)");
+        } else {
+            h.kind = model::LoadHistory::Kind::Table;
+            if (!t->contains("times") || !t->contains("values"))
+                throw ConfigError(path, value_text(n), kHuAllowed, "a table needs both times and values");
+            h.times = read_reals(*t->get("times"), path + ".times", ge(0.0), "times >= 0, strictly increasing", 1,
+                                 1u << 20);
+            h.values = read_reals(*t->get("values"), path + ".values", any_finite(), "finite values", 1, 1u << 20);
+        }
+    } else {
+        throw ConfigError(path, value_text(n), kHuAllowed, "wrong type: " + type_phrase(n));
+    }
+    p.h_U = std::move(h);
+}
+
+void write_h_U(const Params& p, toml::table& out) {
+    const auto& h = p.h_U;
+    switch (h.kind) {
+        case model::LoadHistory::Kind::Step: out.insert_or_assign("h_U", 1.0); return;
+        case model::LoadHistory::Kind::Ramp: out.insert_or_assign("h_U", toml::table{{"ramp", h.ramp}}); return;
+        case model::LoadHistory::Kind::Table:
+            out.insert_or_assign("h_U", toml::table{{"times", real_array(h.times)}, {"values", real_array(h.values)}});
+            return;
+    }
+}
+
+}  // namespace
+
+const std::vector<double>& default_gfunction_a() {
+    // The usual 8-input g-function of Saltelli et al. (2008), §3.6: two important inputs,
+    // two of medium importance, four nearly inert ones.
+    static const std::vector<double> a = {0.0, 1.0, 4.5, 9.0, 99.0, 99.0, 99.0, 99.0};
+    return a;
+}
+
+const std::vector<Key<Params>>& model_keys() {
+    static const std::vector<Key<Params>> keys = [] {
+        std::vector<Key<Params>> v;
+        v.push_back(choice_key<Params, ModelKind>(
+            "kind", [](Params& p) -> ModelKind& { return p.kind; },
+            {{"bush", ModelKind::Bush}, {"ishigami", ModelKind::Ishigami}, {"gfunction", ModelKind::GFunction}},
+            "the model: the bush on the shaft, or an analytic test model for the sensitivity estimators"));
+        for (const auto& name : model::scalar_param_names())
+            if (name != "a" && name != "b") v.push_back(param_key(name));
+        Key<Params> h;
+        h.name = "h_U";
+        h.type = "float or table";
+        h.allowed = kHuAllowed;
+        h.doc = "imposed interference (load) history h_U(tau): step, linear ramp to 1, or a table interpolated linearly";
+        h.mask = kBush;
+        h.read = read_h_U;
+        h.write = write_h_U;
+        v.push_back(std::move(h));
+        Key<Params> a;
+        a.name = "a";
+        a.type = "float or array of floats";
+        a.allowed = "ishigami: a finite number; gfunction: 1 to 40 numbers a_i >= 0";
+        a.doc = "test-model coefficients: Ishigami's a, or the g-function's a_i (one per input x_i)";
+        a.default_text = "7.0 (ishigami); [0.0, 1.0, 4.5, 9.0, 99.0, 99.0, 99.0, 99.0] (gfunction)";
+        a.mask = kTestModels;
+        a.read = [](Params& p, const toml::node& n, const std::string& path, const Scene&) {
+            if (p.kind == ModelKind::Ishigami) p.a = read_real(n, path, any_finite(), "a finite number");
+            else p.a_vec = read_reals(n, path, ge(0.0), "a_i >= 0", 1, 40);
+        };
+        a.write = [](const Params& p, toml::table& out) {
+            if (p.kind == ModelKind::Ishigami) out.insert_or_assign("a", p.a);
+            if (p.kind == ModelKind::GFunction) out.insert_or_assign("a", real_array(p.a_vec));
+        };
+        v.push_back(std::move(a));
+        Key<Params> b = real_key<Params>("b", [](Params& p) -> double& { return p.b; }, any_finite(),
+                                         "Ishigami's b (y = sin x1 + a sin^2 x2 + b x3^4 sin x1)");
+        b.mask = bit(ModelKind::Ishigami);
+        v.push_back(std::move(b));
+        return v;
+    }();
+    return keys;
+}
+
+unsigned model_mask(const Params& p) { return bit(p.kind); }
+
+// ---- [effects] ---------------------------------------------------------------------------------
+
+const std::vector<Key<Scene>>& effects_keys() {
+    static const std::vector<Key<Scene>> keys = [] {
+        auto eff = [](std::string name, bool model::Effects::*m, bool EffectsSource::*x, std::string doc,
+                      std::string def) {
+            Key<Scene> k;
+            k.name = std::move(name);
+            k.type = "boolean";
+            k.allowed = "true, false";
+            k.doc = std::move(doc);
+            k.default_text = std::move(def);
+            k.read = [m, x](Scene& s, const toml::node& n, const std::string& path, const Scene&) {
+                s.problem.effects.*m = read_bool(n, path);
+                s.effects_explicit.*x = true;
+            };
+            k.write = [m, name = k.name](const Scene& s, toml::table& out) {
+                out.insert_or_assign(name, s.problem.effects.*m);
+            };
+            return k;
+        };
+        return std::vector<Key<Scene>>{
+            eff("impacts", &model::Effects::impacts, &EffectsSource::impacts,
+                "clearance stops at phi = -1, +1 (false: the bush is unbounded, for studies of P0 motion)", "true"),
+            eff("stick", &model::Effects::stick, &EffectsSource::stick,
+                "Filippov stick at v = omega1 (false: v = omega1 is crossed as a kink)", "true"),
+            eff("heat", &model::Effects::heat, &EffectsSource::heat,
+                "frictional heating and thermal expansion; true with gamma1 = 0 runs the thermal solver with zero heating",
+                "implied: gamma1 != 0 or uncertain"),
+            eff("wear", &model::Effects::wear, &EffectsSource::wear,
+                "Archard wear; true with kw = 0 runs the wear state with zero wear", "implied: kw != 0 or uncertain"),
+        };
+    }();
+    return keys;
+}
+
+// ---- [solver] [classify] [outputs] ---------------------------------------------------------------
+
+const std::vector<Key<SolverOptions>>& solver_keys() {
+    using S = SolverOptions;
+    using solver::HeatMethod;
+    using solver::HeatTail;
+    using solver::MechanicsPath;
+    static const std::vector<Key<S>> keys = {
+        real_key<S>("horizon", [](S& o) -> double& { return o.horizon; }, Range{0.0, 1e9, true, false},
+                    "end of the time horizon tau_end"),
+        choice_key<S, MechanicsPath>("path", [](S& o) -> MechanicsPath& { return o.path; },
+                                     {{"auto", MechanicsPath::Auto},
+                                      {"closed_form", MechanicsPath::ClosedForm},
+                                      {"rk", MechanicsPath::RK}},
+                                     "mechanics integrator: closed form where p is constant (auto), or forced"),
+        real_key<S>("rtol", [](S& o) -> double& { return o.rtol; }, open(0.0, 1.0),
+                    "relative local error tolerance of the Runge-Kutta path (DOP853)"),
+        real_key<S>("atol", [](S& o) -> double& { return o.atol; }, gt(0.0),
+                    "absolute local error tolerance of the Runge-Kutta path"),
+        real_key<S>("h_max", [](S& o) -> double& { return o.h_max; }, gt(0.0),
+                    "largest Runge-Kutta step (also caps a closed-form segment)"),
+        choice_key<S, HeatMethod>("heat", [](S& o) -> HeatMethod& { return o.heat; },
+                                  {{"modal", HeatMethod::Modal}, {"pde", HeatMethod::PDE}, {"direct", HeatMethod::Direct}},
+                                  "heat method: Bessel modes, radial method of lines, or the direct Volterra sum"),
+        int_key<S>("modes", [](S& o) -> int& { return o.modes; }, 1, 100000, "number of heat modes M (modal method)"),
+        choice_key<S, HeatTail>("tail", [](S& o) -> HeatTail& { return o.tail; },
+                                {{"none", HeatTail::None}, {"quasistatic", HeatTail::QuasiStatic}, {"memory", HeatTail::Memory}},
+                                "correction for the heat modes beyond M"),
+        int_key<S>("pde_points", [](S& o) -> int& { return o.pde_points; }, 3, 100000,
+                   "radial grid points of the PDE heat method"),
+        int_key<S>("max_events", [](S& o) -> long& { return o.max_events; }, 1, kMaxLong,
+                   "events per sample before the sample ends as failed"),
+        real_key<S>("max_event_rate", [](S& o) -> double& { return o.max_event_rate; }, gt(0.0),
+                    "events per unit tau (windows of length 1) before the sample ends as failed"),
+        int_key<S>("max_steps", [](S& o) -> long& { return o.max_steps; }, 1, kMaxLong,
+                   "integrator steps per sample before the sample ends as failed"),
+        real_key<S>("chatter_speed", [](S& o) -> double& { return o.chatter_speed; }, open(0.0, 1.0),
+                    "rebound speed below which impacts at a stop are summed as a chatter sequence (<= 1e-4 keeps results "
+                    "independent of it)"),
+    };
+    return keys;
+}
+
+const std::vector<Key<ClassifyOptions>>& classify_keys() {
+    using C = ClassifyOptions;
+    static const std::vector<Key<C>> keys = {
+        real_key<C>("window", [](C& o) -> double& { return o.window; }, ge(0.0),
+                    "settling window at the end of the horizon, in tau (0: 30 % of the horizon)",
+                    "0 <= window <= solver.horizon"),
+        real_key<C>("rtol", [](C& o) -> double& { return o.rtol; }, open(0.0, 1.0),
+                    "relative tolerance for successive periods and impact velocities to agree"),
+    };
+    return keys;
+}
+
+const std::vector<std::string>& series_names() {
+    static const std::vector<std::string> n = {"p", "theta", "wear", "phi", "v"};
+    return n;
+}
+
+const std::vector<Key<OutputOptions>>& outputs_keys() {
+    using O = OutputOptions;
+    static const std::vector<Key<O>> keys = [] {
+        std::vector<Key<O>> v;
+        Key<O> times;
+        times.name = "times";
+        times.type = "array of floats";
+        times.allowed = "0 <= t <= solver.horizon, up to 10^7 times";
+        times.doc = "output times for series (merged with grid, sorted)";
+        times.read = [](O& o, const toml::node& n, const std::string& path, const Scene&) {
+            o.times = read_reals(n, path, ge(0.0), "0 <= t <= solver.horizon", 0, 10'000'000);
+        };
+        times.write = [](const O& o, toml::table& out) { out.insert_or_assign("times", real_array(o.times)); };
+        v.push_back(std::move(times));
+
+        Key<O> grid;
+        grid.name = "grid";
+        grid.type = "table";
+        grid.allowed = "{ start >= 0, stop <= solver.horizon, points >= 1 }; defaults start = 0, stop = horizon, points = 101";
+        grid.doc = "uniform output grid of `points` times from start to stop";
+        grid.default_text = "none";
+        grid.read = [](O& o, const toml::node& n, const std::string& path, const Scene& s) {
+            const auto& t = read_table(n, path, "{ start = .., stop = .., points = .. }");
+            check_known(t, path, {"start", "stop", "points"});
+            o.grid_start = t.contains("start") ? read_real(*t.get("start"), path + ".start", ge(0.0), "start >= 0") : 0.0;
+            o.grid_stop = t.contains("stop") ? read_real(*t.get("stop"), path + ".stop", ge(0.0), "stop >= 0")
+                                             : s.problem.solver.horizon;
+            o.grid_points = t.contains("points") ? static_cast<int>(read_int(*t.get("points"), path + ".points", 1,
+                                                                              10'000'000, "1 <= points <= 10^7"))
+                                                 : 101;
+        };
+        grid.write = [](const O& o, toml::table& out) {
+            if (o.grid_points > 0)
+                out.insert_or_assign("grid", toml::table{{"start", o.grid_start},
+                                                         {"stop", o.grid_stop},
+                                                         {"points", static_cast<std::int64_t>(o.grid_points)}});
+        };
+        v.push_back(std::move(grid));
+
+        Key<O> series;
+        series.name = "series";
+        series.type = "array of strings";
+        series.allowed = quoted_list(series_names());
+        series.doc = "time series to record on the output grid (theta: surface temperature theta(1, tau); wear: u^w)";
+        series.read = [](O& o, const toml::node& n, const std::string& path, const Scene&) {
+            o.series = read_names(n, path, series_names(), 0, series_names().size());
+        };
+        series.write = [](const O& o, toml::table& out) { out.insert_or_assign("series", string_array(o.series)); };
+        v.push_back(std::move(series));
+
+        v.push_back(bool_key<O>("events", [](O& o) -> bool& { return o.events; },
+                                "store per-sample event logs in ensemble files"));
+
+        Key<O> exceed;
+        exceed.name = "exceed";
+        exceed.type = "table";
+        exceed.allowed = "{ SCALAR = number or [numbers] }, SCALAR one of the scalar outputs (p_max, theta_max, ...)";
+        exceed.doc = "exceedance levels per scalar output: P(scalar > level) is estimated with a CI";
+        exceed.read = [](O& o, const toml::node& n, const std::string& path, const Scene& s) {
+            const auto& t = read_table(n, path, "{ theta_max = 1.5, p_max = [1.1, 1.2] }");
+            const auto names = output_names(s.problem.params.kind);
+            check_known(t, path, names);
+            o.exceed.clear();
+            for (auto&& [k, v] : t) {
+                const std::string p = path + "." + std::string(k.str());
+                o.exceed[std::string(k.str())] =
+                    v.is_array() ? read_reals(v, p, any_finite(), "finite levels", 1, 1000)
+                                 : std::vector<double>{read_real(v, p, any_finite(), "a finite level or a list of them")};
+            }
+        };
+        exceed.write = [](const O& o, toml::table& out) {
+            toml::table t;
+            for (const auto& [name, levels] : o.exceed) t.insert_or_assign(name, real_array(levels));
+            out.insert_or_assign("exceed", std::move(t));
+        };
+        v.push_back(std::move(exceed));
+        return v;
+    }();
+    return keys;
+}
+
+// ---- [uncertain.NAME] --------------------------------------------------------------------------
+
+using uq::DistKind;
+using uq::DistributionSpec;
+constexpr unsigned dbit(DistKind k) { return 1u << static_cast<unsigned>(k); }
+
+const std::vector<std::pair<std::string, DistKind>>& dist_kinds() {
+    static const std::vector<std::pair<std::string, DistKind>> k = {
+        {"uniform", DistKind::Uniform},       {"normal", DistKind::Normal}, {"truncnormal", DistKind::TruncNormal},
+        {"lognormal", DistKind::LogNormal},   {"beta", DistKind::Beta},     {"triangular", DistKind::Triangular},
+        {"values", DistKind::Values}};
+    return k;
+}
+
+unsigned dist_mask(const DistributionSpec& d) { return dbit(d.kind); }
+
+const std::vector<Key<DistributionSpec>>& dist_keys() {
+    using D = DistributionSpec;
+    static const std::vector<Key<D>> keys = [] {
+        auto with = [](Key<D> k, unsigned mask, std::string def = "required") {
+            k.mask = mask;
+            k.required = mask;
+            k.default_text = std::move(def);
+            return k;
+        };
+        const unsigned bounded = dbit(DistKind::Uniform) | dbit(DistKind::TruncNormal) | dbit(DistKind::Beta) |
+                                 dbit(DistKind::Triangular);
+        const unsigned normal = dbit(DistKind::Normal) | dbit(DistKind::TruncNormal);
+        Range bound{};
+        bound.allow_inf = true;  // truncnormal may be one-sided; the others reject inf in uq::validate
+        std::vector<Key<D>> v;
+        v.push_back(with(choice_key<D, DistKind>("distribution", [](D& d) -> DistKind& { return d.kind; }, dist_kinds(),
+                                                 "the distribution; its parameters are the keys below"),
+                         ~0u));
+        v.push_back(with(real_key<D>("lower", [](D& d) -> double& { return d.lower; }, bound,
+                                     "lower bound (uniform, truncnormal, beta, triangular)",
+                                     "lower < upper; finite except truncnormal (-inf allowed)"),
+                         bounded));
+        v.push_back(with(real_key<D>("upper", [](D& d) -> double& { return d.upper; }, bound,
+                                     "upper bound (uniform, truncnormal, beta, triangular)",
+                                     "upper > lower; finite except truncnormal (inf allowed)"),
+                         bounded));
+        v.push_back(with(real_key<D>("mean", [](D& d) -> double& { return d.mean; }, any_finite(),
+                                     "mean (normal; truncnormal: of the normal before truncation)"),
+                         normal));
+        v.push_back(with(real_key<D>("std", [](D& d) -> double& { return d.std; }, gt(0.0),
+                                     "standard deviation (normal; truncnormal: before truncation)"),
+                         normal));
+        v.push_back(with(real_key<D>("mu", [](D& d) -> double& { return d.mu; }, any_finite(), "lognormal: mean of ln X"),
+                         dbit(DistKind::LogNormal)));
+        v.push_back(with(real_key<D>("sigma", [](D& d) -> double& { return d.sigma; }, gt(0.0),
+                                     "lognormal: standard deviation of ln X"),
+                         dbit(DistKind::LogNormal)));
+        v.push_back(with(real_key<D>("alpha", [](D& d) -> double& { return d.alpha; }, gt(0.0),
+                                     "beta: first shape parameter"),
+                         dbit(DistKind::Beta)));
+        v.push_back(with(real_key<D>("beta", [](D& d) -> double& { return d.beta; }, gt(0.0),
+                                     "beta: second shape parameter"),
+                         dbit(DistKind::Beta)));
+        v.push_back(with(real_key<D>("mode", [](D& d) -> double& { return d.mode; }, any_finite(),
+                                     "triangular: the mode", "lower <= mode <= upper"),
+                         dbit(DistKind::Triangular)));
+        Key<D> values;
+        values.name = "values";
+        values.type = "array of floats";
+        values.allowed = "1 to 10^6 finite numbers";
+        values.doc = "values: the equally likely values (a value listed twice weighs twice)";
+        values.read = [](D& d, const toml::node& n, const std::string& path, const Scene&) {
+            d.values = read_reals(n, path, any_finite(), "finite numbers", 1, 1'000'000);
+        };
+        values.write = [](const D& d, toml::table& out) { out.insert_or_assign("values", real_array(d.values)); };
+        v.push_back(with(std::move(values), dbit(DistKind::Values)));
+        // A distribution's writer writes only its own parameters (mask); the writers above write
+        // unconditionally and are filtered by the caller.
+        return v;
+    }();
+    return keys;
+}
+
+// ---- [correlation] -----------------------------------------------------------------------------
+
+const std::vector<Key<uq::CorrelationSpec>>& correlation_keys() {
+    using C = uq::CorrelationSpec;
+    static const std::vector<Key<C>> keys = [] {
+        Key<C> inputs;
+        inputs.name = "inputs";
+        inputs.type = "array of strings";
+        inputs.allowed = "2 or more distinct uncertain inputs";
+        inputs.doc = "the inputs the rank correlation applies to, in the order of rank's rows";
+        inputs.default_text = "every uncertain input";
+        inputs.read = [](C& c, const toml::node& n, const std::string& path, const Scene& s) {
+            c.inputs = read_names(n, path, s.input_names(), 2, s.input_names().size());
+        };
+        inputs.write = [](const C& c, toml::table& out) { out.insert_or_assign("inputs", string_array(c.inputs)); };
+        Key<C> rank;
+        rank.name = "rank";
+        rank.type = "array of arrays of floats";
+        rank.allowed = "a symmetric positive-definite matrix with unit diagonal, one row per input";
+        rank.doc = "target Spearman rank-correlation matrix (Iman-Conover)";
+        rank.default_text = "identity";
+        rank.read = [](C& c, const toml::node& n, const std::string& path, const Scene&) {
+            const auto* a = n.as_array();
+            if (!a || a->empty())
+                throw ConfigError(path, value_text(n), "an array of rows, e.g. [[1.0, 0.3], [0.3, 1.0]]",
+                                  a ? "empty" : "wrong type: " + type_phrase(n));
+            c.rank.clear();
+            for (std::size_t i = 0; i < a->size(); ++i)
+                c.rank.push_back(read_reals(*a->get(i), fmt::format("{}[{}]", path, i), closed(-1.0, 1.0),
+                                            "-1 <= r <= 1", 1, 1000));
+        };
+        rank.write = [](const C& c, toml::table& out) {
+            toml::array rows;
+            for (const auto& r : c.rank) rows.push_back(real_array(r));
+            out.insert_or_assign("rank", std::move(rows));
+        };
+        return std::vector<Key<C>>{inputs, rank};
+    }();
+    return keys;
+}
+
+// ---- [design] [design.target] [sensitivity] [regime] -------------------------------------------
+
+const std::vector<Key<uq::DesignSpec>>& design_keys() {
+    using D = uq::DesignSpec;
+    using uq::DesignKind;
+    static const std::vector<Key<D>> keys = [] {
+        std::vector<Key<D>> v;
+        v.push_back(choice_key<D, DesignKind>(
+            "kind", [](D& d) -> DesignKind& { return d.kind; },
+            {{"mc", DesignKind::MC}, {"lhs", DesignKind::LHS}, {"sobol", DesignKind::Sobol},
+             {"saltelli", DesignKind::Saltelli}, {"morris", DesignKind::Morris}, {"grid", DesignKind::Grid}},
+            "sampling design: Monte Carlo, Latin hypercube, scrambled Sobol, Saltelli (Sobol indices), Morris, grid"));
+        v.push_back(int_key<D>("samples", [](D& d) -> long& { return d.samples; }, 1, 1'000'000'000,
+                               "base sample count N (saltelli: N(d+2) runs; ignored by morris and grid)"));
+        v.push_back(int_key<D>("seed", [](D& d) -> std::uint64_t& { return d.seed; }, 0, kMaxLong,
+                               "seed of the counter-based random streams (results depend only on seed, design, index)"));
+        v.push_back(int_key<D>("replicates", [](D& d) -> int& { return d.replicates; }, 1, 1000,
+                               "independent randomisations (sobol, saltelli, lhs), for confidence intervals"));
+        v.push_back(int_key<D>("levels", [](D& d) -> int& { return d.levels; }, 2, 1000, "morris: grid levels p"));
+        v.push_back(int_key<D>("trajectories", [](D& d) -> int& { return d.trajectories; }, 2, 1'000'000,
+                               "morris: trajectories r (r(d+1) runs)"));
+        Key<D> points;
+        points.name = "points";
+        points.type = "integer or array of integers";
+        points.allowed = "2 <= points <= 10^6, one value for every input or one per input";
+        points.doc = "grid: points per input (quantiles of each input's distribution)";
+        points.default_text = "10 per input";
+        points.read = [](D& d, const toml::node& n, const std::string& path, const Scene&) {
+            d.points = read_int_list(n, path, 2, 1'000'000, 2, "2 <= points <= 10^6 (one or two entries)");
+        };
+        points.write = [](const D& d, toml::table& out) {
+            if (!d.points.empty()) out.insert_or_assign("points", int_array(d.points));
+        };
+        v.push_back(std::move(points));
+        return v;
+    }();
+    return keys;
+}
+
+std::vector<std::string> target_output_names(ModelKind kind) {
+    auto names = output_names(kind);
+    if (kind == ModelKind::Bush)
+        for (int c = 0; c < solver::kOrbitClassCount; ++c)
+            names.push_back(std::string("orbit:") + solver::to_string(static_cast<solver::OrbitClass>(c)));
+    return names;
+}
+
+const std::vector<Key<uq::TargetSpec>>& target_keys() {
+    using T = uq::TargetSpec;
+    static const std::vector<Key<T>> keys = [] {
+        Key<T> output;
+        output.name = "output";
+        output.type = "string";
+        output.allowed = "a scalar output (p_max, ...; y for test models) or orbit:CLASS";
+        output.doc = "the output whose confidence interval decides when to stop";
+        output.default_text = "\"p_max\" (\"y\" for test models)";
+        output.read = [](T& t, const toml::node& n, const std::string& path, const Scene& s) {
+            t.output = read_name(n, path, target_output_names(s.problem.params.kind));
+        };
+        output.write = [](const T& t, toml::table& out) { out.insert_or_assign("output", t.output); };
+        Key<T> budget = int_key<T>("budget", [](T& t) -> long& { return t.budget; }, 0, 1'000'000'000'000LL,
+                                   "most base samples the run may grow to (0: 16 x design.samples)");
+        budget.default_text = "16 x design.samples";
+        return std::vector<Key<T>>{
+            output,
+            real_key<T>("ci_halfwidth", [](T& t) -> double& { return t.ci_halfwidth; }, ge(0.0),
+                        "stop when the half-width of the output mean's CI is below this (0: not used)"),
+            real_key<T>("st_width", [](T& t) -> double& { return t.st_width; }, ge(0.0),
+                        "or: stop when every total-index CI is narrower than this (saltelli; 0: not used)"),
+            budget,
+        };
+    }();
+    return keys;
+}
+
+const std::vector<Key<uq::SensitivitySpec>>& sensitivity_keys() {
+    using S = uq::SensitivitySpec;
+    static const std::vector<Key<S>> keys = [] {
+        Key<S> outputs;
+        outputs.name = "outputs";
+        outputs.type = "array of strings";
+        outputs.allowed = "scalar outputs (p_max, ...; y for test models) or orbit:CLASS";
+        outputs.doc = "outputs to compute sensitivities for (empty: every scalar output)";
+        outputs.read = [](S& o, const toml::node& n, const std::string& path, const Scene& s) {
+            const auto names = target_output_names(s.problem.params.kind);
+            o.outputs = read_names(n, path, names, 0, names.size());
+        };
+        outputs.write = [](const S& o, toml::table& out) { out.insert_or_assign("outputs", string_array(o.outputs)); };
+        return std::vector<Key<S>>{
+            int_key<S>("bootstrap", [](S& o) -> int& { return o.bootstrap; }, 0, 1'000'000,
+                       "bootstrap resamples for the confidence intervals of the indices (0: none)"),
+            real_key<S>("level", [](S& o) -> double& { return o.level; }, open(0.0, 1.0),
+                        "confidence level of every interval"),
+            outputs,
+        };
+    }();
+    return keys;
+}
+
+const std::vector<Key<uq::RegimeSpec>>& regime_keys() {
+    using R = uq::RegimeSpec;
+    static const std::vector<Key<R>> keys = [] {
+        Key<R> inputs;
+        inputs.name = "inputs";
+        inputs.type = "array of strings";
+        inputs.allowed = "two distinct uncertain inputs";
+        inputs.doc = "the two inputs spanning the regime map (most likely orbit class per bin)";
+        inputs.default_text = "the first two uncertain inputs";
+        inputs.read = [](R& r, const toml::node& n, const std::string& path, const Scene& s) {
+            r.inputs = read_names(n, path, s.input_names(), 2, 2);
+        };
+        inputs.write = [](const R& r, toml::table& out) { out.insert_or_assign("inputs", string_array(r.inputs)); };
+        Key<R> bins;
+        bins.name = "bins";
+        bins.type = "integer or array of integers";
+        bins.allowed = "1 <= bins <= 10000, one value for both inputs or one per input";
+        bins.doc = "bins per input of the regime map";
+        bins.default_text = "[20, 20]";
+        bins.read = [](R& r, const toml::node& n, const std::string& path, const Scene&) {
+            r.bins = read_int_list(n, path, 1, 10000, 2, "1 <= bins <= 10000 (one or two entries)");
+        };
+        bins.write = [](const R& r, toml::table& out) { out.insert_or_assign("bins", int_array(r.bins)); };
+        return std::vector<Key<R>>{inputs, bins};
+    }();
+    return keys;
+}
+
+}  // namespace tribomc::io::detail
