@@ -149,24 +149,61 @@ void RankCorrelation::rearrange(double* u, long n, int d, std::uint64_t seed, in
     Eigen::MatrixXd E = (C.transpose() * C) / static_cast<double>(n - 1);
     const Eigen::VectorXd sd = E.diagonal().cwiseSqrt();
     E = sd.cwiseInverse().asDiagonal() * E * sd.cwiseInverse().asDiagonal();
-    Eigen::MatrixXd T;
+    Eigen::MatrixXd Y;  // Q⁻¹ Sᵀ: scores with identity sample correlation
     Eigen::LLT<Eigen::MatrixXd> llt(E);
-    if (llt.info() == Eigen::Success) {
-        const Eigen::MatrixXd Y = llt.matrixL().solve(S.transpose());  // Q⁻¹ Sᵀ
-        T = (score_chol_ * Y).transpose();
-    } else {
-        T = S * score_chol_.transpose();  // degenerate score sample (tiny blocks): skip the correction
+    if (llt.info() == Eigen::Success)
+        Y = llt.matrixL().solve(S.transpose());
+    else
+        Y = S.transpose();  // degenerate score sample (tiny blocks): skip the correction
+    // T = (L Y)ᵀ has sample correlation P = LLᵀ. The ranks of T then have a Spearman matrix close
+    // to, but (by sampling) not exactly, the target: correct P by the remaining error, scaled by
+    // d(2 sin(πρ/6))/dρ, for a few rounds and keep the ranks closest to the target.
+    const double mid = 0.5 * static_cast<double>(n - 1);
+    const double ss = static_cast<double>(n) * (static_cast<double>(n) * static_cast<double>(n) - 1.0) / 12.0;  // Σ (r − mid)²
+    std::vector<std::vector<long>> order(static_cast<std::size_t>(k), std::vector<long>(static_cast<std::size_t>(n)));
+    std::vector<std::vector<long>> best;
+    std::vector<std::vector<double>> rk(static_cast<std::size_t>(k), std::vector<double>(static_cast<std::size_t>(n)));
+    double best_err = INFINITY;
+    Eigen::MatrixXd P = score_target_;
+    for (int round = 0; round < kRounds; ++round) {
+        Eigen::LLT<Eigen::MatrixXd> lp(P);
+        if (lp.info() != Eigen::Success) break;  // the correction left the PD cone: keep the best so far
+        const Eigen::MatrixXd T = (Eigen::MatrixXd(lp.matrixL()) * Y).transpose();
+        for (Eigen::Index c = 0; c < k; ++c) {
+            auto& o = order[static_cast<std::size_t>(c)];
+            std::iota(o.begin(), o.end(), 0L);
+            std::stable_sort(o.begin(), o.end(), [&](long a, long b) { return T(a, c) < T(b, c); });
+            for (long q = 0; q < n; ++q) rk[static_cast<std::size_t>(c)][static_cast<std::size_t>(o[static_cast<std::size_t>(q)])] = static_cast<double>(q) - mid;
+        }
+        double err = 0;
+        Eigen::MatrixXd R = Eigen::MatrixXd::Identity(k, k);
+        for (Eigen::Index i = 0; i < k; ++i)
+            for (Eigen::Index j = 0; j < i; ++j) {
+                double sxy = 0;
+                const auto& ri = rk[static_cast<std::size_t>(i)];
+                const auto& rj = rk[static_cast<std::size_t>(j)];
+                for (long q = 0; q < n; ++q) sxy += ri[static_cast<std::size_t>(q)] * rj[static_cast<std::size_t>(q)];
+                R(i, j) = R(j, i) = sxy / ss;
+                err = std::max(err, std::fabs(R(i, j) - target_(i, j)));
+            }
+        if (err < best_err) {
+            best_err = err;
+            best = order;
+        }
+        if (err < 1e-3) break;
+        for (Eigen::Index i = 0; i < k; ++i)
+            for (Eigen::Index j = 0; j < k; ++j)
+                if (i != j)
+                    P(i, j) += (target_(i, j) - R(i, j)) * (std::numbers::pi / 3.0) * std::cos(std::numbers::pi * target_(i, j) / 6.0);
     }
-    // Reorder each correlated column to the ranks of T's column.
-    std::vector<long> order(static_cast<std::size_t>(n));
+    // Reorder each correlated column to the chosen ranks.
     std::vector<double> values(static_cast<std::size_t>(n));
     for (Eigen::Index c = 0; c < k; ++c) {
         const int jc = columns_[static_cast<std::size_t>(c)];
-        std::iota(order.begin(), order.end(), 0L);
-        std::stable_sort(order.begin(), order.end(), [&](long a, long b) { return T(a, c) < T(b, c); });
+        const auto& o = best[static_cast<std::size_t>(c)];
         for (long i = 0; i < n; ++i) values[static_cast<std::size_t>(i)] = u[i * d + jc];
         std::sort(values.begin(), values.end());
-        for (long q = 0; q < n; ++q) u[order[static_cast<std::size_t>(q)] * d + jc] = values[static_cast<std::size_t>(q)];
+        for (long q = 0; q < n; ++q) u[o[static_cast<std::size_t>(q)] * d + jc] = values[static_cast<std::size_t>(q)];
     }
 }
 

@@ -14,8 +14,10 @@
 // Within a block: van der Waerden scores Φ⁻¹(j/(n+1)) in a random order per column; their
 // sample correlation E = QQᵀ and the target P = LLᵀ (Cholesky); T = S Q⁻ᵀ Lᵀ has sample
 // correlation exactly P; each column of the block is then reordered to the ranks of T's column.
-// The target for the scores is the Pearson correlation that gives the requested Spearman one
-// for normal variables: P_ij = 2 sin(π ρ_ij / 6).
+// The target for the scores starts at the Pearson correlation that gives the requested Spearman
+// one for normal variables, P_ij = 2 sin(π ρ_ij / 6); since a finite block's ranks miss it by
+// sampling error (~0.02 at 1024 rows), P is then corrected by the measured Spearman error for up
+// to six rounds (stopping below 1e-3), keeping the ranks closest to the target.
 #pragma once
 
 #include <Eigen/Dense>
@@ -58,6 +60,7 @@ public:
     void rearrange(double* u, long n, int d, std::uint64_t seed, int replicate, long block_index) const;
 
 private:
+    static constexpr int kRounds = 6;  // correction rounds of the score target per block
     std::vector<int> columns_;
     long block_ = 1024;
     Eigen::MatrixXd target_, score_target_, score_chol_;
