@@ -169,7 +169,7 @@ TEST_CASE("Morris on a linear function: mu = mu* up to sign = the slopes, sigma 
     }
 }
 
-TEST_CASE("Morris on y = x1 x2 sees the interaction in sigma; x3 has no effect", "[sensitivity][morris]") {
+TEST_CASE("Morris on y = x1 x2 sees the interaction in sigma and no effect of x3", "[sensitivity][morris]") {
     // Trajectory 1 from (0,0,0) moving x1, x2, x3 by +0.5: EE1 = x2 = 0, EE2 = x1 = 0.5, EE3 = 0.
     // Trajectory 2 from (0.5,0.5,0) moving x2 −0.5, x1 −0.5, x3 +0.5: EE2 = 0.5, EE1 = x2 = 0, EE3 = 0.
     // Trajectory 3 from (0,0.5,0) moving x1 +0.5, x2 −0.5, x3 +0.5: EE1 = 0.5, EE2 = 0.5.
