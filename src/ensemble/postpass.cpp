@@ -44,7 +44,10 @@ std::vector<SummaryEntry> postpass(hid_t f, const Layout& L, const std::vector<i
     const std::vector<double> levels =
         o.quantile_levels.empty() ? uq::default_quantile_levels() : o.quantile_levels;
     const std::int64_t N = L.n;
-    const std::vector<std::int8_t> status = read_status(f, N);
+    std::vector<std::int8_t> status = read_status(f, N);
+    if (o.counts)  // rows that are not draws of the input distribution are left out like failed ones
+        for (std::int64_t i = 0; i < N; ++i)
+            if (!o.counts(i)) status[static_cast<std::size_t>(i)] = 2;
 
     for (int c : scalars) {
         const std::string& name = L.scalars[static_cast<std::size_t>(c)];

@@ -384,6 +384,7 @@ RunReport run_ensemble(MPI_Comm comm, const RunOptions& o) {
     Accumulators acc(static_cast<int>(L.scalars.size()), kClasses);
     const int nS = static_cast<int>(L.scalars.size());
     double compute_seconds = 0, io_seconds = 0, comm_seconds = 0;
+    std::int64_t failed_rows = 0;  // every failed row (also those that do not count for /summary)
     SchedulerStats sstats;
     {
         ParallelFile pf(comm, rep.out);
@@ -399,6 +400,8 @@ RunReport run_ensemble(MPI_Comm comm, const RunOptions& o) {
                 pf.read_orbit(r, n, ob.data());
                 for (int c = 0; c < nS; ++c) pf.read_scalar(c, r, n, v.data() + static_cast<std::size_t>(c) * kReadBlock);
                 for (std::int64_t j = 0; j < n; ++j) {
+                    if (st[static_cast<std::size_t>(j)] == 1) ++failed_rows;
+                    if (!sampler.counts_for_summary(r + j)) continue;
                     for (int c = 0; c < nS; ++c) row[static_cast<std::size_t>(c)] = v[static_cast<std::size_t>(c * kReadBlock + j)];
                     acc.add(st[static_cast<std::size_t>(j)], ob[static_cast<std::size_t>(j)], row.data());
                 }
@@ -434,8 +437,12 @@ RunReport run_ensemble(MPI_Comm comm, const RunOptions& o) {
                     sampler.row(b0 + j, block.inputs.data() + j * L.d());
                     const bool failed = eval(block.inputs.data() + j * L.d(), block, j, rank);
                     block.count = j + 1;
-                    for (int s = 0; s < nS; ++s) vals[static_cast<std::size_t>(s)] = block.scalars[static_cast<std::size_t>(s)][static_cast<std::size_t>(j)];
-                    acc.add(block.status[static_cast<std::size_t>(j)], block.orbit[static_cast<std::size_t>(j)], vals.data());
+                    if (failed) ++failed_rows;
+                    if (sampler.counts_for_summary(b0 + j)) {
+                        for (int s = 0; s < nS; ++s)
+                            vals[static_cast<std::size_t>(s)] = block.scalars[static_cast<std::size_t>(s)][static_cast<std::size_t>(j)];
+                        acc.add(block.status[static_cast<std::size_t>(j)], block.orbit[static_cast<std::size_t>(j)], vals.data());
+                    }
                     if (rank == 0) sched.add_local_progress(1, failed ? 1 : 0);
                     else {
                         ++done_since;
@@ -468,6 +475,7 @@ RunReport run_ensemble(MPI_Comm comm, const RunOptions& o) {
     PostpassOptions po;
     po.exceed = scene.problem.outputs.exceed;
     po.level = scene.sensitivity.level;
+    if (!sampler.all_rows_count()) po.counts = [&sampler](std::int64_t i) { return sampler.counts_for_summary(i); };
     std::vector<int> my_scalars, my_series;
     for (int c = 0; c < nS; ++c)
         if (c % size == rank) my_scalars.push_back(c);
@@ -517,8 +525,6 @@ RunReport run_ensemble(MPI_Comm comm, const RunOptions& o) {
     MPI_Barrier(comm);
 
     rep.computed = to_do;
-    rep.ok = acc.ok;
-    rep.failed = acc.failed;
     rep.wall_seconds = MPI_Wtime() - t_start;
     rep.compute_seconds = tot[0];
     rep.io_seconds = tot[1];
@@ -528,12 +534,14 @@ RunReport run_ensemble(MPI_Comm comm, const RunOptions& o) {
         rep.rank_samples.push_back(all[static_cast<std::size_t>(2 * r)]);
         rep.rank_chunks.push_back(all[static_cast<std::size_t>(2 * r + 1)]);
     }
-    std::int64_t failed_total = acc.failed;
-    MPI_Bcast(&failed_total, 1, MPI_INT64_T, 0, comm);
+    std::int64_t failed_total = 0;
+    MPI_Allreduce(&failed_rows, &failed_total, 1, MPI_INT64_T, MPI_SUM, comm);
+    rep.failed = failed_total;
+    rep.ok = L.n - failed_total;
     rep.exit_code = failed_total > 0 ? 3 : 0;
     if (rank == 0 && !o.quiet)
         std::fprintf(stderr, "tribomc run: %lld samples (%lld ok, %lld failed; %lld computed now) in %.3g s on %d rank%s -> %s\n",
-                     static_cast<long long>(L.n), static_cast<long long>(acc.ok), static_cast<long long>(acc.failed),
+                     static_cast<long long>(L.n), static_cast<long long>(rep.ok), static_cast<long long>(rep.failed),
                      static_cast<long long>(to_do), rep.wall_seconds, size, size == 1 ? "" : "s", rep.out.c_str());
     return rep;
 }

@@ -8,6 +8,7 @@
 #include <hdf5.h>
 
 #include <cstdint>
+#include <functional>
 #include <map>
 #include <string>
 #include <vector>
@@ -30,6 +31,8 @@ struct PostpassOptions {
     std::map<std::string, std::vector<double>> exceed;   // scalar → thresholds (outputs.exceed)
     double level = 0.95;                                 // CI level (sensitivity.level)
     std::int64_t block_bytes = 32 << 20;                 // largest series block read at once
+    /// Rows that count for /summary (empty: all); ok rows only in any case.
+    std::function<bool(std::int64_t)> counts;
 };
 
 /// The post-pass entries of scalar columns `scalars` (indices into layout.scalars) and series

@@ -1,0 +1,223 @@
+// `tribomc summary FILE.h5 [--json]`: the statistics stored in a result file (DESIGN.md
+// "/summary", "/sensitivity"), as tables, or one JSON object with --json. Serial HDF5, no MPI.
+#include <fmt/core.h>
+
+#include <cmath>
+#include <cstdio>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "tribomc/cli/command.hpp"
+#include "tribomc/io/h5.hpp"
+#include "tribomc/io/json.hpp"
+#include "tribomc/model/errors.hpp"
+
+namespace {
+
+using namespace tribomc;
+using io::Handle;
+
+struct ScalarSummary {
+    std::string name;
+    double mean = NAN, std = NAN, ci_lo = NAN, ci_hi = NAN;
+    std::int64_t n_valid = 0;
+    std::vector<double> levels, quantiles;
+};
+
+struct Summary {
+    std::string file, version, commit, design, scene;
+    std::int64_t seed = 0, n_samples = 0, n_ranks = 0;
+    bool complete = false;
+    double wall = 0;
+    std::int64_t ok = 0, failed = 0, pending = 0;
+    std::vector<ScalarSummary> scalars;
+    std::vector<std::string> classes;
+    std::vector<std::int64_t> counts;
+    std::vector<double> prob, prob_ci;
+    struct Sens {
+        std::string output;
+        std::vector<std::string> names;
+        std::vector<std::pair<std::string, std::vector<double>>> columns;  // S1, ST, mu_star, prcc, …
+        std::vector<std::int64_t> ranking;
+    };
+    std::vector<Sens> sens;
+};
+
+double read_one(hid_t f, const std::string& p) {
+    if (!io::exists(f, p)) return NAN;
+    auto v = io::read_doubles(f, p);
+    return v.empty() ? NAN : v[0];
+}
+
+Summary load(const std::string& path) {
+    if (!io::is_hdf5(path)) throw ConfigError("FILE", path, "an HDF5 result file of tribomc run", "not an HDF5 file");
+    Handle f = io::open_file(path, false);
+    if (!io::has_attr(f, "scene") || !io::exists(f, "samples/status"))
+        throw ConfigError("FILE", path, "an HDF5 result file of tribomc run", "no scene attribute or /samples");
+    Summary s;
+    s.file = path;
+    s.version = io::read_attr_string(f, "tribomc_version");
+    s.commit = io::read_attr_string(f, "git_commit");
+    s.design = io::read_attr_string(f, "design");
+    s.scene = io::read_attr_string(f, "scene");
+    s.seed = io::read_attr_int(f, "seed");
+    s.n_samples = io::read_attr_int(f, "n_samples");
+    s.n_ranks = io::read_attr_int(f, "n_ranks");
+    s.complete = io::read_attr_int(f, "complete") != 0;
+    s.wall = io::read_attr_double(f, "wall_seconds");
+    {
+        Handle ds = io::open_dataset(f, "samples/status");
+        const std::int64_t B = 1 << 16;
+        std::vector<std::int8_t> b(static_cast<std::size_t>(B));
+        for (std::int64_t r = 0; r < s.n_samples; r += B) {
+            const std::int64_t n = std::min(B, s.n_samples - r);
+            io::read_rows(ds, H5T_NATIVE_INT8, r, n, b.data());
+            for (std::int64_t j = 0; j < n; ++j) {
+                const int st = b[static_cast<std::size_t>(j)];
+                (st == 0 ? s.ok : st == 1 ? s.failed : s.pending)++;
+            }
+        }
+    }
+    const std::vector<std::string> names =
+        io::exists(f, "run/scalars") ? io::read_strings(f, "run/scalars") : std::vector<std::string>{};
+    for (const auto& n : names) {
+        const std::string b = "summary/" + n + "/";
+        if (!io::exists(f, b + "mean")) continue;
+        ScalarSummary x;
+        x.name = n;
+        x.mean = read_one(f, b + "mean");
+        x.std = read_one(f, b + "std");
+        if (io::exists(f, b + "mean_ci")) {
+            auto ci = io::read_doubles(f, b + "mean_ci");
+            if (ci.size() == 2) x.ci_lo = ci[0], x.ci_hi = ci[1];
+        }
+        if (io::exists(f, b + "n_valid")) x.n_valid = io::read_int64s(f, b + "n_valid").at(0);
+        if (io::exists(f, b + "quantiles")) {
+            x.levels = io::read_doubles(f, b + "quantile_levels");
+            x.quantiles = io::read_doubles(f, b + "quantiles");
+        }
+        s.scalars.push_back(std::move(x));
+    }
+    if (io::exists(f, "summary/orbit/classes")) {
+        s.classes = io::read_strings(f, "summary/orbit/classes");
+        s.counts = io::read_int64s(f, "summary/orbit/counts");
+        s.prob = io::read_doubles(f, "summary/orbit/probability");
+        s.prob_ci = io::read_doubles(f, "summary/orbit/probability_ci");
+    }
+    if (io::exists(f, "sensitivity")) {
+        for (const auto& out : io::list_group(f, "sensitivity")) {
+            const std::string b = "sensitivity/" + out + "/";
+            Summary::Sens z;
+            z.output = out;
+            if (io::exists(f, b + "names")) z.names = io::read_strings(f, b + "names");
+            for (const char* m : {"S1", "ST", "mu_star", "sigma", "spearman", "prcc"})
+                if (io::exists(f, b + m)) z.columns.emplace_back(m, io::read_doubles(f, b + m));
+            if (io::exists(f, b + "ranking")) z.ranking = io::read_int64s(f, b + "ranking");
+            s.sens.push_back(std::move(z));
+        }
+    }
+    return s;
+}
+
+std::string num(double x) { return std::isfinite(x) ? fmt::format("{:.6g}", x) : std::string("-"); }
+
+double quantile_at(const ScalarSummary& x, double level) {
+    for (std::size_t k = 0; k < x.levels.size() && k < x.quantiles.size(); ++k)
+        if (std::fabs(x.levels[k] - level) < 1e-12) return x.quantiles[k];
+    return NAN;
+}
+
+void print_tables(const Summary& s) {
+    fmt::print("{}: tribomc {} ({}), design {}, seed {}, {} samples, {} ranks, {:.3g} s, {}\n", s.file, s.version,
+               s.commit, s.design, s.seed, s.n_samples, s.n_ranks, s.wall, s.complete ? "complete" : "INCOMPLETE");
+    fmt::print("samples: {} ok, {} failed, {} not run\n\n", s.ok, s.failed, s.pending);
+    if (!s.scalars.empty()) {
+        fmt::print("{:<16} {:>8} {:>12} {:>12} {:>27} {:>12} {:>12} {:>12}\n", "scalar", "n_valid", "mean", "std",
+                   "mean 95% CI", "q05", "median", "q95");
+        for (const auto& x : s.scalars)
+            fmt::print("{:<16} {:>8} {:>12} {:>12} {:>27} {:>12} {:>12} {:>12}\n", x.name, x.n_valid, num(x.mean),
+                       num(x.std), "[" + num(x.ci_lo) + ", " + num(x.ci_hi) + "]", num(quantile_at(x, 0.05)),
+                       num(quantile_at(x, 0.5)), num(quantile_at(x, 0.95)));
+        fmt::print("\n");
+    }
+    if (!s.classes.empty()) {
+        fmt::print("{:<16} {:>8} {:>12} {:>27}\n", "orbit class", "count", "probability", "95% CI (Wilson)");
+        for (std::size_t k = 0; k < s.classes.size(); ++k) {
+            if (k >= s.counts.size()) break;
+            const double lo = 2 * k + 1 < s.prob_ci.size() ? s.prob_ci[2 * k] : NAN;
+            const double hi = 2 * k + 1 < s.prob_ci.size() ? s.prob_ci[2 * k + 1] : NAN;
+            fmt::print("{:<16} {:>8} {:>12} {:>27}\n", s.classes[k], s.counts[k], num(k < s.prob.size() ? s.prob[k] : NAN),
+                       "[" + num(lo) + ", " + num(hi) + "]");
+        }
+        fmt::print("\n");
+    }
+    for (const auto& z : s.sens) {
+        fmt::print("sensitivity of {} (most influential first)\n", z.output);
+        std::string head = fmt::format("  {:<10}", "input");
+        for (const auto& c : z.columns) head += fmt::format(" {:>10}", c.first);
+        fmt::print("{}\n", head);
+        std::vector<std::int64_t> order = z.ranking;
+        if (order.empty())
+            for (std::size_t j = 0; j < z.names.size(); ++j) order.push_back(static_cast<std::int64_t>(j));
+        for (std::int64_t j : order) {
+            if (j < 0 || static_cast<std::size_t>(j) >= z.names.size()) continue;
+            std::string line = fmt::format("  {:<10}", z.names[static_cast<std::size_t>(j)]);
+            for (const auto& c : z.columns)
+                line += fmt::format(" {:>10}", num(static_cast<std::size_t>(j) < c.second.size() ? c.second[static_cast<std::size_t>(j)] : NAN));
+            fmt::print("{}\n", line);
+        }
+        fmt::print("\n");
+    }
+}
+
+void print_json(const Summary& s) {
+    io::JsonWriter w(2);
+    w.begin_object();
+    w.field("file", s.file).field("tribomc_version", s.version).field("git_commit", s.commit);
+    w.field("design", s.design).field("seed", s.seed).field("n_samples", s.n_samples).field("n_ranks", s.n_ranks);
+    w.field("complete", s.complete).field("wall_seconds", s.wall);
+    w.key("status").begin_object().field("ok", s.ok).field("failed", s.failed).field("not_run", s.pending).end_object();
+    w.key("scalars").begin_object();
+    for (const auto& x : s.scalars) {
+        w.key(x.name).begin_object();
+        w.field("n_valid", x.n_valid).field("mean", x.mean).field("std", x.std);
+        w.key("mean_ci").begin_array().value(x.ci_lo).value(x.ci_hi).end_array();
+        w.field("quantile_levels", x.levels).field("quantiles", x.quantiles);
+        w.end_object();
+    }
+    w.end_object();
+    if (!s.classes.empty()) {
+        w.key("orbit").begin_object();
+        w.field("classes", s.classes).field("counts", s.counts).field("probability", s.prob);
+        w.key("probability_ci").begin_array();
+        for (std::size_t k = 0; k + 1 < s.prob_ci.size(); k += 2)
+            w.begin_array().value(s.prob_ci[k]).value(s.prob_ci[k + 1]).end_array();
+        w.end_array().end_object();
+    }
+    w.key("sensitivity").begin_object();
+    for (const auto& z : s.sens) {
+        w.key(z.output).begin_object().field("names", z.names);
+        for (const auto& c : z.columns) w.field(c.first, c.second);
+        w.field("ranking", z.ranking).end_object();
+    }
+    w.end_object();
+    w.end_object();
+    std::puts(w.str().c_str());
+}
+
+tribomc::cli::Registrar reg(40, [](CLI::App& app) {
+    auto path = std::make_shared<std::string>();
+    auto json = std::make_shared<bool>(false);
+    CLI::App* sub = app.add_subcommand("summary", "Print the statistics and rankings stored in a result file");
+    sub->add_option("FILE", *path, "Result file of tribomc run (HDF5)")->required();
+    sub->add_flag("--json", *json, "One JSON object on stdout instead of tables");
+    sub->callback([path, json] {
+        const Summary s = load(*path);
+        if (*json) print_json(s);
+        else print_tables(s);
+        tribomc::cli::set_exit_code(tribomc::cli::kOk);
+    });
+});
+
+}  // namespace
