@@ -61,7 +61,9 @@ void Moments::merge(const Moments& o) {
     // Chan et al. (1979) eq. 2.1b. The mean is the weighted average written symmetrically in the two
     // parts, so merge(a, b) and merge(b, a) round identically.
     mean = (count * mean + o.count * o.mean) / n;
-    if (!std::isfinite(mean)) mean = count >= o.count ? mean + delta * (o.count / n) : o.mean - delta * (count / n);
+    // count·mean can overflow for |mean| near DBL_MAX although the result is finite: then use the
+    // incremental form (with infinite data both forms give inf/NaN, as they should).
+    if (!std::isfinite(mean) && std::isfinite(delta)) mean = o.mean - delta * (count / n);
     m2 = m2 + o.m2 + delta * delta * (count * o.count / n);
     count = n;
     min = std::min(min, o.min);
