@@ -889,7 +889,6 @@ Hit Driver::rk_advance(double tmax, bool events_on) {
             }
             yb = ye_.data();
         }
-        rk_record(t, tb, phiref, true);
         if (cpl_) {
             auto Q = [&](double tau) {
                 double* b = buf_.data();
@@ -900,6 +899,8 @@ Hit Driver::rk_advance(double tmax, bool events_on) {
             };
             cpl_->accept_step(t, tb, Q, yb + 3);
         }
+        // after accept_step: the coupling then knows the step's flux, so θ on the grid is exact
+        rk_record(t, tb, phiref, true);
         for (int i = 0; i < n; ++i)
             if (!std::isfinite(yb[i])) {
                 fail("non_finite: state component " + std::to_string(i) + " at tau = " + fmtd(tb));

@@ -1,0 +1,236 @@
+// `tribomc solve SCENE [--set KEY=VALUE]... [--times T1,T2,...] [--json] [--out FILE.h5]`: one
+// trajectory at the scene's nominal parameters; `tribomc solve FILE.h5 --sample I [--json]`
+// replays sample I of an ensemble file with its full event log (DESIGN.md "Command line").
+#include <hdf5.h>
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "tribomc/cli/command.hpp"
+#include "tribomc/io/h5_read.hpp"
+#include "tribomc/io/json.hpp"
+#include "tribomc/io/scene.hpp"
+#include "tribomc/model/errors.hpp"
+#include "tribomc/solver/solve.hpp"
+
+namespace {
+
+using namespace tribomc;
+
+struct SolveArgs {
+    std::string input;
+    std::vector<std::string> sets;
+    std::string times;
+    bool json = false;
+    std::string out;
+    long long sample = -1;
+};
+
+std::vector<double> parse_times(const std::string& s) {
+    std::vector<double> t;
+    std::stringstream ss(s);
+    std::string item;
+    while (std::getline(ss, item, ',')) {
+        if (item.empty()) continue;
+        char* end = nullptr;
+        const double x = std::strtod(item.c_str(), &end);
+        if (end == item.c_str() || *end != '\0' || !std::isfinite(x) || x < 0.0)
+            throw ConfigError("--times", item, "comma-separated finite times >= 0, e.g. --times 1,5,10");
+        t.push_back(x);
+    }
+    if (t.empty()) throw ConfigError("--times", s, "at least one time, e.g. --times 1,5,10");
+    return t;
+}
+
+void write_result_json(io::JsonWriter& w, const solver::Problem& pr, const solver::SampleResult& r) {
+    w.begin_object();
+    w.key("params");
+    io::write_params_json(w, pr.params);
+    w.key("effects");
+    io::write_effects_json(w, pr.effects);
+    w.field("status", r.ok() ? "ok" : "failed");
+    w.field("reason", r.reason);
+    w.key("events").begin_array();
+    for (const auto& e : r.events) {
+        w.begin_object().field("tau", e.tau).field("kind", solver::to_string(e.kind));
+        if (e.stop != 0) w.field("stop", e.stop);
+        if (std::isfinite(e.v_before)) w.field("v_before", e.v_before);
+        if (std::isfinite(e.v_after)) w.field("v_after", e.v_after);
+        w.end_object();
+    }
+    w.end_array();
+    w.key("orbit").begin_object();
+    w.field("class", solver::to_string(r.orbit.cls));
+    if (std::isfinite(r.orbit.period)) w.field("period", r.orbit.period);
+    w.field("pattern", r.orbit.pattern).end_object();
+    w.key("series").begin_object();
+    w.field("tau", r.series.tau);
+    for (const char* n : {"phi", "v", "p", "theta", "wear"}) {
+        const auto* s = r.series.get(n);
+        if (s && !s->empty()) w.field(n, *s);
+    }
+    w.end_object();
+    w.key("scalars").begin_object();
+    for (int i = 0; i < solver::kScalarCount; ++i)
+        w.field(solver::scalar_names()[static_cast<std::size_t>(i)], solver::get_scalar(r.scalars, i));
+    w.end_object();
+    w.key("work").begin_object();
+    w.field("steps", r.work.steps).field("rejected_steps", r.work.rejected_steps).field("events", r.work.events);
+    w.field("rhs_evals", r.work.rhs_evals).field("modes", r.work.modes).field("wall_seconds", r.work.wall_seconds);
+    w.end_object();
+    w.end_object();
+}
+
+void print_human(const solver::Problem& pr, const solver::SampleResult& r, const std::string& origin) {
+    const auto& m = pr.params;
+    std::printf("# %s: one trajectory over tau in [0, %g]\n", origin.c_str(), pr.solver.horizon);
+    std::printf("params: eps=%g omega1=%g omega0_sq=%g eta0=%g k=%g gamma1=%g kw=%g Bi=%g omega_t=%g x0=%g v0=%g h_U=%s\n",
+                m.eps, m.omega1, m.omega0_sq, m.eta0, m.k, m.gamma1, m.kw, m.Bi, m.omega_t, m.x0, m.v0,
+                m.h_U.describe().c_str());
+    std::printf("effects: %s\n", pr.effects.describe().c_str());
+    std::printf("status: %s%s%s\n", r.ok() ? "ok" : "failed", r.reason.empty() ? "" : " — ", r.reason.c_str());
+    std::printf("orbit: %s", solver::to_string(r.orbit.cls));
+    if (std::isfinite(r.orbit.period)) std::printf(", period %.10g", r.orbit.period);
+    std::printf(", pattern \"%s\"\n", r.orbit.pattern.c_str());
+    const std::size_t show = 20;
+    std::printf("events (%zu):\n  %-22s %-16s %4s %20s %20s\n", r.events.size(), "tau", "kind", "stop", "v_before", "v_after");
+    for (std::size_t i = 0; i < r.events.size(); ++i) {
+        if (i == show && r.events.size() > 2 * show) {
+            std::printf("  ... %zu more ...\n", r.events.size() - 2 * show);
+            i = r.events.size() - show;
+        }
+        const auto& e = r.events[i];
+        std::printf("  %-22.15g %-16s %4d %20.12g %20.12g\n", e.tau, solver::to_string(e.kind), e.stop, e.v_before, e.v_after);
+    }
+    std::printf("scalars:\n");
+    for (int i = 0; i < solver::kScalarCount; ++i)
+        std::printf("  %-15s %.12g\n", solver::scalar_names()[static_cast<std::size_t>(i)], solver::get_scalar(r.scalars, i));
+    std::printf("work: steps %ld, rejected %ld, events %ld, evaluations %ld, modes %d, wall %.3g s\n", r.work.steps,
+                r.work.rejected_steps, r.work.events, r.work.rhs_evals, r.work.modes, r.work.wall_seconds);
+}
+
+// A single trajectory as HDF5: /series/<name>, /events/<field>, scalars and the scene as attributes.
+void write_h5(const std::string& path, const io::Scene& sc, const solver::SampleResult& r) {
+    namespace fs = std::filesystem;
+    const std::string tmp = path + ".partial";
+    const hid_t f = H5Fcreate(tmp.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
+    if (f < 0) throw ConfigError("--out", path, "a writable file path");
+    auto vec = [&](hid_t g, const char* name, const std::vector<double>& v) {
+        const hsize_t n = v.size();
+        const hid_t sp = H5Screate_simple(1, &n, nullptr);
+        const hid_t d = H5Dcreate2(g, name, H5T_NATIVE_DOUBLE, sp, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+        if (n) H5Dwrite(d, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data());
+        H5Dclose(d);
+        H5Sclose(sp);
+    };
+    auto attr_d = [&](hid_t o, const char* name, double x) {
+        const hid_t sp = H5Screate(H5S_SCALAR);
+        const hid_t a = H5Acreate2(o, name, H5T_NATIVE_DOUBLE, sp, H5P_DEFAULT, H5P_DEFAULT);
+        H5Awrite(a, H5T_NATIVE_DOUBLE, &x);
+        H5Aclose(a);
+        H5Sclose(sp);
+    };
+    auto attr_s = [&](hid_t o, const char* name, const std::string& s) {
+        const hid_t t = H5Tcopy(H5T_C_S1);
+        H5Tset_size(t, s.size() + 1);
+        const hid_t sp = H5Screate(H5S_SCALAR);
+        const hid_t a = H5Acreate2(o, name, t, sp, H5P_DEFAULT, H5P_DEFAULT);
+        H5Awrite(a, t, s.c_str());
+        H5Aclose(a);
+        H5Sclose(sp);
+        H5Tclose(t);
+    };
+    attr_s(f, "scene", sc.text);
+    attr_s(f, "status", r.ok() ? "ok" : "failed");
+    attr_s(f, "reason", r.reason);
+    attr_s(f, "orbit", solver::to_string(r.orbit.cls));
+    attr_s(f, "pattern", r.orbit.pattern);
+    const hid_t gs = H5Gcreate2(f, "series", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+    vec(gs, "tau", r.series.tau);
+    for (const char* n : {"phi", "v", "p", "theta", "wear"}) {
+        const auto* s = r.series.get(n);
+        if (s && !s->empty()) vec(gs, n, *s);
+    }
+    H5Gclose(gs);
+    const hid_t ge = H5Gcreate2(f, "events", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+    std::vector<double> tau, stop, vb, va, kind;
+    for (const auto& e : r.events) {
+        tau.push_back(e.tau);
+        kind.push_back(static_cast<double>(static_cast<int>(e.kind)));
+        stop.push_back(e.stop);
+        vb.push_back(e.v_before);
+        va.push_back(e.v_after);
+    }
+    vec(ge, "tau", tau);
+    vec(ge, "kind", kind);
+    attr_s(ge, "kind_names", "impact,stick_begin,stick_end,rest_begin,rest_end,contact_lost,contact_regained");
+    vec(ge, "stop", stop);
+    vec(ge, "v_before", vb);
+    vec(ge, "v_after", va);
+    H5Gclose(ge);
+    const hid_t gc = H5Gcreate2(f, "scalars", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+    for (int i = 0; i < solver::kScalarCount; ++i)
+        attr_d(gc, solver::scalar_names()[static_cast<std::size_t>(i)], solver::get_scalar(r.scalars, i));
+    H5Gclose(gc);
+    if (H5Fclose(f) < 0) throw ConfigError("--out", path, "a writable file path", "could not finish the file");
+    std::error_code ec;
+    fs::rename(tmp, path, ec);  // complete files only: a crash leaves FILE.partial, never a short FILE
+    if (ec) throw ConfigError("--out", path, "a writable file path", ec.message());
+}
+
+void run_solve(const SolveArgs& a) {
+    io::Scene sc;
+    solver::Problem pr;
+    std::string origin = a.input;
+    const bool replay = a.sample >= 0;
+    if (replay) {
+        if (!io::is_result_file(a.input))
+            throw ConfigError("FILE", a.input, "an HDF5 result file of `tribomc run` (with --sample)");
+        const auto st = io::read_stored_sample(a.input, a.sample);
+        sc = io::parse_scene(st.scene, a.input + ":scene", a.sets);
+        pr = sc.problem;
+        for (std::size_t k = 0; k < st.names.size(); ++k) model::set_param(pr.params, st.names[k], st.inputs[k]);
+        origin = a.input + " sample " + std::to_string(a.sample);
+    } else {
+        if (io::is_result_file(a.input))
+            throw ConfigError("--sample", "(missing)", "an index 0 <= I < N: replaying a result file needs --sample I");
+        sc = io::load_scene(a.input, a.sets);
+        pr = sc.problem;
+    }
+    pr.effects.events = true;  // one trajectory: always the full event log
+    if (!a.times.empty()) {
+        pr.outputs.times = parse_times(a.times);
+        pr.outputs.grid_points = 0;
+    }
+    if (!pr.outputs.grid().empty() && pr.outputs.series.empty()) pr.outputs.series = {"phi", "v", "p", "theta", "wear"};
+    const auto r = solver::solve(pr);
+    if (a.json) {
+        io::JsonWriter w;
+        write_result_json(w, pr, r);
+        std::printf("%s\n", w.str().c_str());
+    } else {
+        print_human(pr, r, origin);
+    }
+    if (!a.out.empty()) write_h5(a.out, sc, r);
+    std::fflush(stdout);
+    cli::set_exit_code(r.ok() ? cli::kOk : cli::kSamplesFailed);
+}
+
+const cli::Registrar reg(20, [](CLI::App& app) {
+    static SolveArgs args;
+    CLI::App* cmd = app.add_subcommand(
+        "solve", "Solve one trajectory at a scene's nominal parameters, or replay sample I of a result file");
+    cmd->add_option("INPUT", args.input, "scene file (TOML), or a result file FILE.h5 with --sample I")->required();
+    cmd->add_option("--set", args.sets, "override a scene key: KEY=VALUE with a dotted KEY (model.k=0.95); repeatable");
+    cmd->add_option("--times", args.times, "output times T1,T2,... for the series (default: the scene's [outputs])");
+    cmd->add_flag("--json", args.json, "print one JSON object: params, effects, status, events, orbit, series, scalars, work");
+    cmd->add_option("--out", args.out, "also write the trajectory (series, events, scalars) to FILE.h5");
+    cmd->add_option("--sample", args.sample, "replay sample I of the result file INPUT with its full event log");
+    cmd->callback([] { run_solve(args); });
+});
+
+}  // namespace
