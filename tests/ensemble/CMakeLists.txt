@@ -19,3 +19,19 @@ set_tests_properties("ensemble: scheduler keeps granting while rank 0 is in a sl
 add_executable(ensemble_grant_rate mpi/grant_rate.cpp ${CMAKE_SOURCE_DIR}/src/ensemble/scheduler.cpp)
 target_include_directories(ensemble_grant_rate PRIVATE ${CMAKE_SOURCE_DIR}/include)
 target_link_libraries(ensemble_grant_rate PRIVATE MPI::MPI_CXX)
+
+# Whole-program tests of `tribomc run` (scripts: mpiexec, then h5py comparisons).
+add_test(NAME "ensemble: identical /inputs and /samples on 1, 2 and 3 ranks"
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/repro.sh $<TARGET_FILE:tribomc>
+                 ${CMAKE_CURRENT_SOURCE_DIR}/scenes/repro.toml ${CMAKE_CURRENT_BINARY_DIR}/repro)
+add_test(NAME "ensemble: a 2-rank run killed with SIGKILL resumes to a bit-identical file"
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/kill_resume.sh $<TARGET_FILE:tribomc>
+                 ${CMAKE_CURRENT_SOURCE_DIR}/scenes/kill.toml ${CMAKE_CURRENT_BINARY_DIR}/kill 0.8)
+set_tests_properties("ensemble: identical /inputs and /samples on 1, 2 and 3 ranks"
+                     "ensemble: a 2-rank run killed with SIGKILL resumes to a bit-identical file"
+                     PROPERTIES ENVIRONMENT "${TRIBOMC_TEST_ENV}" TIMEOUT 120)
+add_test(NAME "ensemble: failed samples are stored with reasons, counted as failed, exit 3"
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/failures.sh $<TARGET_FILE:tribomc>
+                 ${CMAKE_CURRENT_SOURCE_DIR}/scenes/repro.toml ${CMAKE_CURRENT_BINARY_DIR}/failures)
+set_tests_properties("ensemble: failed samples are stored with reasons, counted as failed, exit 3"
+                     PROPERTIES ENVIRONMENT "${TRIBOMC_TEST_ENV}" TIMEOUT 60)

@@ -1,0 +1,44 @@
+#!/bin/bash
+# Kill and resume: a 2-rank run is killed with SIGKILL (every rank) mid-run; the file must be
+# readable with complete = 0, some rows done and some not; --resume on 2 ranks then finishes it,
+# and /inputs and /samples must be bit-identical to an uninterrupted run.
+#   usage: kill_resume.sh TRIBOMC SCENE WORKDIR [KILL_AFTER_SECONDS]
+set -euo pipefail
+bin=$1 scene=$2 dir=$3 after=${4:-1.5}
+mkdir -p "$dir" && cd "$dir" && rm -f ref.h5 part.h5
+export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
+here=$(dirname "$(readlink -f "${BASH_SOURCE[0]}")")
+mpiexec -n 2 "$bin" run "$scene" --out ref.h5 --quiet
+
+mpiexec -n 2 "$bin" run "$scene" --out part.h5 --quiet --max-chunk 16 &
+launcher=$!
+# Wait until the file exists and has at least one finished row, then a little more.
+for _ in $(seq 1 200); do
+  if [ -f part.h5 ] && /usr/bin/python3 -c "
+import h5py, sys
+with h5py.File('part.h5', 'r') as f: sys.exit(0 if (f['samples/status'][()] >= 0).any() else 1)" 2>/dev/null; then break; fi
+  sleep 0.05
+done
+sleep "$after"
+ranks=$(pgrep -P "$launcher" -x tribomc || true)
+if [ -z "$ranks" ]; then echo "FAIL: the run ended before it could be killed (make the scene bigger)"; exit 1; fi
+echo "killing ranks $ranks with SIGKILL"
+kill -KILL $ranks
+wait "$launcher" || true
+
+/usr/bin/python3 - <<'PY'
+import h5py, sys
+with h5py.File("part.h5", "r") as f:
+    st = f["samples/status"][()]
+    done, pending = int((st >= 0).sum()), int((st < 0).sum())
+    print(f"killed file: complete = {int(f.attrs['complete'])}, {done} rows done, {pending} not run")
+    if int(f.attrs["complete"]) != 0 or done == 0 or pending == 0:
+        print("FAIL: expected a readable, incomplete file with some rows done"); sys.exit(1)
+PY
+# Without --resume or --force the file is left alone (exit 2).
+sum_before=$(md5sum part.h5)
+set +e; "$bin" run "$scene" --out part.h5 --quiet 2>/dev/null; rc=$?; set -e
+[ "$rc" = 2 ] || { echo "FAIL: expected exit 2 for an existing file, got $rc"; exit 1; }
+[ "$(md5sum part.h5)" = "$sum_before" ] || { echo "FAIL: the existing file was modified"; exit 1; }
+mpiexec -n 2 "$bin" run "$scene" --out part.h5 --resume --quiet
+/usr/bin/python3 "$here/compare_h5.py" ref.h5 part.h5 --expect-complete
