@@ -51,3 +51,71 @@ double bracket_root(G&& g, double l, double gl, double r, double gr, int& iters,
 }
 
 }  // namespace tribomc::solver::detail
+
+namespace tribomc::solver::detail {
+
+/// As bracket_root, for a g with a cheap derivative: `gd(t, dg)` returns g(t) and sets dg = g'(t).
+/// Newton steps from the better end while they stay inside the bracket and shrink it fast enough,
+/// bisection otherwise (Numerical Recipes' rtsafe idea); returns the right end (g ≥ 0).
+template <class GD>
+double bracket_root_newton(GD&& gd, double l, double gl, double r, double gr, int& iters, int max_iter = 100) {
+    iters = 0;
+    double x = (std::fabs(gl) < std::fabs(gr)) ? l : r;
+    double dg = 0.0;
+    double gx = gd(x, dg);
+    ++iters;
+    double dx_old = r - l, dx = dx_old;
+    while (iters < max_iter) {
+        const double width = r - l;
+        if (!(width > 2.0 * std::numeric_limits<double>::epsilon() * std::max(std::fabs(l), std::fabs(r))) ||
+            width <= std::numeric_limits<double>::min())
+            break;
+        double xn;
+        const bool newton_ok = dg != 0.0 && std::isfinite(dg);
+        xn = newton_ok ? x - gx / dg : 0.5 * (l + r);
+        if (!newton_ok || !(xn > l && xn < r) || std::fabs(2.0 * gx) > std::fabs(dx_old * dg)) {
+            xn = 0.5 * (l + r);  // bisection when Newton leaves the bracket or converges slowly
+        }
+        dx_old = dx;
+        dx = xn - x;
+        if (xn == l || xn == r) break;
+        x = xn;
+        gx = gd(x, dg);
+        ++iters;
+        if (gx >= 0.0) {
+            r = x;
+            gr = gx;
+        } else {
+            l = x;
+            gl = gx;
+        }
+        if (std::fabs(dx) <= 4.0 * std::numeric_limits<double>::epsilon() * std::fabs(x)) {
+            // Converged: one probe on the other side of x closes the bracket to one ulp.
+            const double probe = gx >= 0.0 ? std::nextafter(x, l) : std::nextafter(x, r);
+            double d2;
+            const double gp = gd(probe, d2);
+            ++iters;
+            if (gx >= 0.0 && gp < 0.0) return x;
+            if (gx < 0.0 && gp >= 0.0) return probe;
+            if (gp >= 0.0) {
+                r = probe;
+                gr = gp;
+            } else {
+                l = probe;
+                gl = gp;
+            }
+            break;
+        }
+    }
+    // Not closed by Newton (rare): finish on the remaining bracket without derivatives.
+    int more = 0;
+    auto g = [&](double t) {
+        double d;
+        return gd(t, d);
+    };
+    r = bracket_root(g, l, gl, r, gr, more);
+    iters += more;
+    return r;
+}
+
+}  // namespace tribomc::solver::detail

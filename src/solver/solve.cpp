@@ -438,8 +438,11 @@ namespace {
 constexpr double kGraze = 1e-14;
 
 // First root of g on (0, H] with g(l) < 0 ≤ g(r) on a monotone interval between critical points.
-template <class G>
-double first_root(G&& g, const std::vector<double>& crit, double H, double limit, long& evals) {
+// gd(t, dg) returns g(t) and its derivative (used by the safeguarded Newton polish).
+template <class GD>
+double first_root(GD&& gd, const std::vector<double>& crit, double H, double limit, long& evals) {
+    double dummy;
+    auto g = [&](double t) { return gd(t, dummy); };
     double l = 0.0, gl = g(0.0);
     ++evals;
     for (std::size_t i = 0; i <= crit.size(); ++i) {
@@ -451,7 +454,7 @@ double first_root(G&& g, const std::vector<double>& crit, double H, double limit
         if (gl < 0.0 && i < crit.size() && r < H && std::fabs(gr) <= kGraze) return r;  // touch
         if (gl < 0.0 && gr >= 0.0) {
             int it = 0;
-            const double root = detail::bracket_root(g, l, gl, r, gr, it);
+            const double root = detail::bracket_root_newton(gd, l, gl, r, gr, it);
             evals += it;
             return root;
         }
@@ -476,12 +479,24 @@ Hit Driver::cf_slip(double tmax) {
     Hit hit;
     if (pr_.effects.impacts) {
         const double phi0 = phi_;
-        const double sp = first_root([&](double s) { return (phi0 - 1.0) + L.dphi(s); }, zv_, H, best, ev);
+        auto gp = [&](double s, double& dg) {
+            double d, v, a;
+            L.eval(s, d, v, a);
+            dg = v;
+            return (phi0 - 1.0) + d;
+        };
+        auto gm = [&](double s, double& dg) {
+            double d, v, a;
+            L.eval(s, d, v, a);
+            dg = -v;
+            return (-1.0 - phi0) - d;
+        };
+        const double sp = first_root(gp, zv_, H, best, ev);
         if (sp < best) {
             best = sp;
             hit = {HitKind::StopPlus};
         }
-        const double sm = first_root([&](double s) { return (-1.0 - phi0) - L.dphi(s); }, zv_, H, best, ev);
+        const double sm = first_root(gm, zv_, H, best, ev);
         if (sm < best) {
             best = sm;
             hit = {HitKind::StopMinus};
@@ -501,7 +516,12 @@ Hit Driver::cf_slip(double tmax) {
     for (int i = 0; i < nl; ++i) {
         const double lev = lv[i].level;
         const int d = lv[i].dir;
-        const double s = first_root([&](double x) { return d * (L.velocity(x) - lev); }, za_, H, best, ev);
+        auto gv = [&](double x, double& dg) {
+            const double v = L.velocity(x);
+            dg = d * L.acceleration(x);
+            return d * (v - lev);
+        };
+        const double s = first_root(gv, za_, H, best, ev);
         if (s < best) {
             best = s;
             hit = {HitKind::Level, lev, d};
