@@ -1,0 +1,98 @@
+// docs/scenes.md and the parser's key tables must agree: every key the parser knows has a row
+// with the same type, default and allowed values, and every row names a key the parser knows.
+#include <catch2/catch.hpp>
+
+#include <fstream>
+#include <map>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "tribomc/io/scene.hpp"
+#include "tribomc/model/params.hpp"
+
+namespace {
+
+struct Row {
+    std::string type, default_value, allowed, doc;
+};
+
+std::string trim(std::string s) {
+    while (!s.empty() && (s.back() == ' ' || s.back() == '\r')) s.pop_back();
+    std::size_t i = 0;
+    while (i < s.size() && s[i] == ' ') ++i;
+    return s.substr(i);
+}
+
+std::string unquote(std::string s) {  // `x` → x
+    if (s.size() >= 2 && s.front() == '`' && s.back() == '`') return s.substr(1, s.size() - 2);
+    return s;
+}
+
+// Rows of the key tables: "### [section]" headings, then "| `key` | type | default | allowed | meaning |".
+std::map<std::string, std::map<std::string, Row>> read_docs() {
+    std::ifstream in(TRIBOMC_SOURCE_DIR "/docs/scenes.md");
+    REQUIRE(in.good());
+    std::map<std::string, std::map<std::string, Row>> docs;
+    std::string line, section;
+    while (std::getline(in, line)) {
+        if (line.rfind("### [", 0) == 0) {
+            section = line.substr(5, line.find(']') - 5);
+            continue;
+        }
+        if (section.empty() || line.rfind("| `", 0) != 0) continue;
+        std::vector<std::string> cells;
+        std::string cell;
+        std::istringstream ls(line.substr(1));
+        while (std::getline(ls, cell, '|')) cells.push_back(trim(cell));
+        REQUIRE(cells.size() >= 5);
+        docs[section][unquote(cells[0])] = {cells[1], unquote(cells[2]), cells[3], cells[4]};
+    }
+    return docs;
+}
+
+std::string expected_row(const tribomc::io::KeyDoc& k) {
+    return "| `" + k.key + "` | " + k.type + " | " + k.default_value + " | " + k.allowed + " | " + k.doc + " |";
+}
+
+}  // namespace
+
+TEST_CASE("docs/scenes.md documents every key the parser knows, with its default", "[io][scene][docs]") {
+    const auto docs = read_docs();
+    const auto& keys = tribomc::io::scene_key_docs();
+    REQUIRE(keys.size() > 50);
+    for (const auto& k : keys) {
+        INFO(k.section << "." << k.key << " should read (default in backticks when it is a TOML value):\n"
+                       << expected_row(k));
+        REQUIRE(docs.count(k.section) == 1);
+        const auto& sec = docs.at(k.section);
+        REQUIRE(sec.count(k.key) == 1);
+        const Row& r = sec.at(k.key);
+        CHECK(r.type == k.type);
+        CHECK(r.default_value == k.default_value);
+        CHECK(r.allowed == k.allowed);
+        CHECK(r.doc == k.doc);
+        CHECK_FALSE(k.doc.empty());
+    }
+}
+
+TEST_CASE("docs/scenes.md has no rows for keys the parser does not know", "[io][scene][docs]") {
+    const auto& keys = tribomc::io::scene_key_docs();
+    for (const auto& [section, rows] : read_docs())
+        for (const auto& [key, row] : rows) {
+            INFO(section << "." << key);
+            bool known = false;
+            for (const auto& k : keys) known = known || (k.section == section && k.key == key);
+            CHECK(known);
+        }
+}
+
+TEST_CASE("Every canonical model parameter is a documented [model] key", "[io][scene][docs]") {
+    const auto& keys = tribomc::io::scene_key_docs();
+    for (const auto& name : tribomc::model::scalar_param_names()) {
+        INFO(name);
+        bool found = false;
+        for (const auto& k : keys) found = found || (k.section == "model" && k.key == name && !k.doc.empty());
+        CHECK(found);
+    }
+}
