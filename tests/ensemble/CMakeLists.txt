@@ -35,3 +35,11 @@ add_test(NAME "ensemble: failed samples are stored with reasons, counted as fail
                  ${CMAKE_CURRENT_SOURCE_DIR}/scenes/repro.toml ${CMAKE_CURRENT_BINARY_DIR}/failures)
 set_tests_properties("ensemble: failed samples are stored with reasons, counted as failed, exit 3"
                      PROPERTIES ENVIRONMENT "${TRIBOMC_TEST_ENV}" TIMEOUT 60)
+
+# The batch script on a real single-node Slurm started from Debian's packages (label slurm; CI
+# runs the label: ctest -L slurm). Installs the packages with apt when they are missing.
+add_test(NAME "ensemble: jobs/slurm.sbatch on a local single-node Slurm cluster"
+         COMMAND ${CMAKE_SOURCE_DIR}/scripts/slurm_local.sh $<TARGET_FILE:tribomc>
+                 ${CMAKE_CURRENT_SOURCE_DIR}/scenes/repro.toml ${CMAKE_CURRENT_BINARY_DIR}/slurm)
+set_tests_properties("ensemble: jobs/slurm.sbatch on a local single-node Slurm cluster"
+                     PROPERTIES LABELS slurm TIMEOUT 300)
