@@ -1,5 +1,6 @@
 #include "tribomc/ensemble/run.hpp"
 
+#include <sys/resource.h>
 #include <unistd.h>
 
 #include <chrono>
@@ -32,6 +33,12 @@ std::string default_output_path(const std::string& scene_path) {
 namespace {
 
 constexpr int kClasses = solver::kOrbitClassCount;
+
+double peak_rss_mb() {
+    rusage u{};
+    getrusage(RUSAGE_SELF, &u);
+    return static_cast<double>(u.ru_maxrss) / 1024.0;  // Linux: kilobytes
+}
 constexpr std::int64_t kReadBlock = 1 << 16;
 
 int rank_of(MPI_Comm c) {
@@ -459,6 +466,7 @@ RunReport run_ensemble(MPI_Comm comm, const RunOptions& o) {
         io_seconds = pf.write_seconds();
         pf.close();
     }
+    const double rss_rows = peak_rss_mb();
     const double t_red = MPI_Wtime();
     MPI_Barrier(comm);
     acc.reduce(comm, 0);
@@ -524,6 +532,10 @@ RunReport run_ensemble(MPI_Comm comm, const RunOptions& o) {
     err.share(comm);
     MPI_Barrier(comm);
 
+    double rss[2] = {rss_rows, peak_rss_mb()}, rss_max[2] = {0, 0};
+    MPI_Reduce(rss, rss_max, 2, MPI_DOUBLE, MPI_MAX, 0, comm);
+    rep.rss_rows_mb = rss_max[0];
+    rep.rss_final_mb = rss_max[1];
     rep.computed = to_do;
     rep.wall_seconds = MPI_Wtime() - t_start;
     rep.compute_seconds = tot[0];
@@ -543,6 +555,16 @@ RunReport run_ensemble(MPI_Comm comm, const RunOptions& o) {
         std::fprintf(stderr, "tribomc run: %lld samples (%lld ok, %lld failed; %lld computed now) in %.3g s on %d rank%s -> %s\n",
                      static_cast<long long>(L.n), static_cast<long long>(rep.ok), static_cast<long long>(rep.failed),
                      static_cast<long long>(to_do), rep.wall_seconds, size, size == 1 ? "" : "s", rep.out.c_str());
+    if (rank == 0 && !o.quiet) {
+        // Shares of the ranks' summed time in the row phase (compute + I/O + waiting for chunks).
+        const double busy = rep.compute_seconds + rep.io_seconds + rep.comm_seconds;
+        const double pct = busy > 0 ? 100.0 / busy : 0.0;
+        std::fprintf(stderr,
+                     "tribomc run: rank-seconds: compute %.3g, row I/O %.3g (%.2f%%), communication %.3g (%.2f%%); "
+                     "post-pass %.3g s; peak RSS per rank %.1f MB (rows), %.1f MB (after post-pass)\n",
+                     rep.compute_seconds, rep.io_seconds, rep.io_seconds * pct, rep.comm_seconds,
+                     rep.comm_seconds * pct, rep.postpass_seconds, rep.rss_rows_mb, rep.rss_final_mb);
+    }
     return rep;
 }
 

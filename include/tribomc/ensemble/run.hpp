@@ -49,6 +49,8 @@ struct RunReport {
     double io_seconds = 0.0;       // sum over ranks of time writing rows
     double comm_seconds = 0.0;     // sum over ranks of time waiting for chunks + reductions
     double postpass_seconds = 0.0; // the post-pass and the final serial phase
+    double rss_rows_mb = 0.0;      // max over ranks of the peak RSS at the end of the row phase
+    double rss_final_mb = 0.0;     // max over ranks of the peak RSS after the post-pass
     std::vector<std::int64_t> rank_samples, rank_chunks;
     int exit_code = 0;             // 0, or 3 when some samples failed
 };
