@@ -33,10 +33,11 @@ double phi(double z) { return std::isfinite(z) ? std::exp(-0.5 * z * z) / std::s
 
 // Quantile of Beta(a, b) on [0, 1]. Hand-written because gsl_cdf_beta_Pinv fails to converge
 // (and calls the GSL error handler, which aborts by default) for small shapes, e.g. α = 0.05 at
-// u = 0.1. Safeguarded Newton on the regularised incomplete beta (gsl_cdf_beta_P/Q, which are
-// reliable), solving in the smaller tail so that u close to 1 keeps its accuracy; when a Newton
-// step leaves the bracket, bisect the bracket in the ordering of the doubles' bit patterns, so
-// even quantiles near 1e-300 (α ≪ 1) are found in at most ~64 steps, to one ulp.
+// u = 0.1. Safeguarded Newton (as "rtsafe") on the regularised incomplete beta
+// (gsl_cdf_beta_P/Q, which are reliable), solving in the smaller tail so that u close to 1 keeps
+// its accuracy. When a Newton step leaves the bracket or converges too slowly, bisect: in the
+// ordering of the doubles' bit patterns while the bracket spans more than a factor 2 (so quantiles
+// near 1e-300, from α ≪ 1, are reached in ~64 steps), arithmetically otherwise.
 double beta_quantile01(double u, double a, double b) {
     if (!(u > 0.0)) return 0.0;
     if (!(u < 1.0)) return 1.0;
@@ -50,19 +51,23 @@ double beta_quantile01(double u, double a, double b) {
     auto from_bits = [](std::uint64_t k) { return std::bit_cast<double>(k); };
     double lo = 0.0, hi = 1.0;
     double x = a / (a + b);  // the mean: a start inside (0, 1)
-    for (int iter = 0; iter < 400; ++iter) {
+    double dx = 1.0, dx_old = 1.0;
+    for (int iter = 0; iter < 300; ++iter) {
         const double gx = g(x);
-        if (gx == 0.0) return x;
+        // at the root to the CDF's rounding (relative to the tail mass, so tails keep their digits)
+        if (std::fabs(gx) <= 2.0 * std::numeric_limits<double>::epsilon() * target) return x;
         if (gx < 0.0) lo = x; else hi = x;
         if (bits(hi) - bits(lo) <= 1) break;
         const double pdf = gsl_ran_beta_pdf(x, a, b);
-        const double next = (pdf > 0.0 && std::isfinite(pdf)) ? x - gx / pdf : x;
-        if (next == x && pdf > 0.0 && std::isfinite(pdf)) return x;  // the Newton step is below one ulp
-        // Newton while it stays strictly inside the bracket; every fourth step a bisection in bit
-        // space regardless, which bounds the iteration count (the bit distance halves).
-        x = (next > lo && next < hi && iter % 4 != 3) ? next : from_bits(bits(lo) + (bits(hi) - bits(lo)) / 2);
+        double next = (pdf > 0.0 && std::isfinite(pdf)) ? x - gx / pdf : lo;
+        if (!(next > lo && next < hi) || std::fabs(2.0 * gx) > std::fabs(dx_old * pdf))
+            next = (lo > 0.0 && hi <= 2.0 * lo) ? lo + 0.5 * (hi - lo) : from_bits(bits(lo) + (bits(hi) - bits(lo)) / 2);
+        dx_old = dx;
+        dx = next - x;
+        if (next == x) return x;  // the Newton step is below one ulp (no relative test: near 1 the scale is 1 − x)
+        x = next;
     }
-    // the bracket [lo, hi] is one ulp wide (or Newton converged): return the side nearer the root
+    // the bracket [lo, hi] is one ulp wide: return the side nearer the root
     return std::fabs(g(lo)) <= std::fabs(g(hi)) ? lo : hi;
 }
 

@@ -196,11 +196,11 @@ TEST_CASE("Beta quantiles converge for small shapes where gsl_cdf_beta_Pinv fail
             // quantile of 1e-16 is a subnormal; for β ≪ 1 upper quantiles round to 1).
             const double below = std::nextafter(x, 0.0), above = std::nextafter(x, 1.0);
             if (u <= 0.5) {
-                CHECK(gsl_cdf_beta_P(below, a, b) <= u * (1 + 1e-12));
-                CHECK(gsl_cdf_beta_P(above, a, b) >= u * (1 - 1e-12));
+                CHECK(gsl_cdf_beta_P(below, a, b) <= u * (1 + 1e-10));  // 1e-10: GSL's own accuracy
+                CHECK(gsl_cdf_beta_P(above, a, b) >= u * (1 - 1e-10));  // at shapes ~1000
             } else {
-                CHECK(gsl_cdf_beta_Q(below, a, b) >= (1.0 - u) * (1 - 1e-12));
-                CHECK(gsl_cdf_beta_Q(above, a, b) <= (1.0 - u) * (1 + 1e-12));
+                CHECK(gsl_cdf_beta_Q(below, a, b) >= (1.0 - u) * (1 - 1e-10));
+                CHECK(gsl_cdf_beta_Q(above, a, b) <= (1.0 - u) * (1 + 1e-10));
             }
         }
     }
