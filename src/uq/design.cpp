@@ -62,7 +62,8 @@ Design::Design(const DesignSpec& spec, const std::vector<DistributionSpec>& inpu
         for (const auto& n : names_)
             if (n == s.name)
                 throw ConfigError("uncertain." + s.name, "", "each input once", "uncertain input listed twice");
-        dists_.emplace_back(s);  // validates
+        dists_.emplace_back(s);         // validates the parameters
+        check_support(dists_.back());   // and that the support stays in the model parameter's range
         names_.push_back(s.name);
     }
     const int d = dim();

@@ -301,7 +301,7 @@ TEST_CASE("Grids include the bounds of bounded inputs, quantile midpoints of unb
     DesignSpec s = spec(DesignKind::Grid, 1);
     s.points = {11};
     s.inputs = {"k"};
-    std::vector<DistributionSpec> in = {uni("eps", 0.0, 0.02), uni("k", 0.9, 1.0), nor("x0", 0.0, 0.1)};
+    std::vector<DistributionSpec> in = {uni("eps", 0.0, 0.02), uni("k", 0.9, 1.0), nor("v0", 0.0, 0.1)};
     const Design one(s, in);
     REQUIRE(one.size() == 11);
     std::vector<double> x(3);
@@ -319,7 +319,7 @@ TEST_CASE("Grids include the bounds of bounded inputs, quantile midpoints of unb
     CHECK(one.grid_values(0).size() == 11);
 
     s.points = {3, 4};
-    s.inputs = {"x0", "k"};
+    s.inputs = {"v0", "k"};
     const Design two(s, in);
     REQUIRE(two.size() == 12);
     CHECK(two.grid_inputs() == std::vector<int>{2, 1});
@@ -390,6 +390,8 @@ TEST_CASE("Every design validation error names design.<key>", "[design][validati
     auto bad = in;
     bad[1].std = 0.0;
     CHECK(design_error(spec(DesignKind::MC, 10), bad) == "uncertain.x2.std");
+    // a distribution that can leave its parameter's range: a normal k
+    CHECK(design_error(spec(DesignKind::MC, 10), {nor("k", 0.95, 0.01)}) == "uncertain.k.distribution");
     auto dup = in;
     dup[2].name = "x1";
     CHECK(design_error(spec(DesignKind::MC, 10), dup) == "uncertain.x1");

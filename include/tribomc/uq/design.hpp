@@ -125,8 +125,9 @@ class RankCorrelation;
 
 class Design {
 public:
-    /// Validates the distributions (uncertain.<name>.<field>), the design (design.<key>) and the
-    /// correlation (correlation.<key>). Sizes: samples ≥ 1; replicates ≥ 1 (only lhs, sobol and
+    /// Validates the distributions (uncertain.<name>.<field>: their parameters, and with
+    /// check_support() that their support stays inside the model parameter's range), the design
+    /// (design.<key>) and the correlation (correlation.<key>). Sizes: samples ≥ 1; replicates ≥ 1 (only lhs, sobol and
     /// saltelli take replicates > 1); sobol: 1 ≤ d ≤ 40, samples a power of two ≤ 2^30;
     /// saltelli: d ≥ 1, 2d ≤ 40 with the Sobol' base, samples a power of two (Sobol' base);
     /// morris: d ≥ 1, levels even ≥ 2, trajectories ≥ 1; grid: one or two points entries ≥ 2
