@@ -499,3 +499,29 @@ TEST_CASE("Orbit classes the mechanics can reach", "[mechanics][classify]") {
         CHECK(r.orbit.cls == OrbitClass::failed);
     }
 }
+
+TEST_CASE("Two-impact estimates: the consistent tau10 gives a near-periodic orbit, eq. 29 as printed does not",
+          "[mechanics][estimate]") {
+    for (double x : {-2.0, -1.5}) {
+        auto pr = fig2a(20.0);
+        const auto e = model::estimate_two_impacts(x, pr.params);
+        auto drift = [&](double k, double v0) {
+            auto q = pr;
+            q.params.k = k;
+            q.params.x0 = -1.0;
+            q.params.v0 = v0;
+            const auto r = solver::solve(q);
+            REQUIRE(r.ok());
+            std::vector<double> vm;  // speeds arriving at −1
+            for (const auto& ev : r.events)
+                if (ev.kind == EventKind::Impact && ev.stop == -1) vm.push_back(std::fabs(ev.v_before));
+            REQUIRE(vm.size() >= 3);
+            return std::fabs(vm[2] - vm[1]) / vm[1];  // relative change per cycle
+        };
+        const double d_consistent = drift(e.k_consistent, e.v0_consistent);
+        const double d_printed = drift(e.k_printed, e.v0_printed);
+        INFO("x = " << x << " relative drift per cycle: consistent " << d_consistent << ", printed " << d_printed);
+        CHECK(d_consistent < 1.5e-3);
+        CHECK(d_printed > 1e-2);
+    }
+}
