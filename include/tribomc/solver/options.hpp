@@ -37,6 +37,9 @@ struct SolverOptions {
     int modes = 60;
     HeatTail tail = HeatTail::Memory;
     int pde_points = 48;
+    /// Direct method (solver.heat = "direct"): step of the uniform history grid of the O(N²)
+    /// product integration of eqs. 22–23 (its accuracy knob; error ~ step², cost ~ (horizon/step)²).
+    double direct_step = 0.01;
     /// Caps that end a sample as `failed` instead of hanging.
     long max_events = 2'000'000;     // events per sample
     double max_event_rate = 1e7;     // events per unit τ, averaged over windows of length 1
