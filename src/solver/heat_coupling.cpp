@@ -26,6 +26,7 @@
 #include "tribomc/model/errors.hpp"
 #include "tribomc/solver/coupling.hpp"
 #include "tribomc/solver/heat.hpp"
+#include "tribomc/solver/heat_direct.hpp"
 #include "tribomc/solver/heat_coupling.hpp"
 
 namespace tribomc::solver {
@@ -192,7 +193,7 @@ std::unique_ptr<Coupling> make_heat_coupling(const model::Params& p, const model
             k = heat::pde_kernel(hp, o.pde_points);
             break;
         case HeatMethod::Direct:
-            throw ConfigError("solver.heat", "direct", "\"modal\" or \"pde\" (the direct method is a baseline not built yet)");
+            return make_direct_coupling(p, e, o);  // heat_direct.cpp: O(N²) product integration
     }
     return std::make_unique<KernelCoupling>(p, e.wear, std::move(k), kn);
 }
