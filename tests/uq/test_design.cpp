@@ -124,7 +124,7 @@ TEST_CASE("Monte Carlo unit coordinates are uniform on (0,1)", "[design]") {
     }
 }
 
-TEST_CASE("Feistel permutations are bijections of [0, n)", "[rng]") {
+TEST_CASE("Feistel permutations are bijections of 0..n-1", "[rng]") {
     for (std::uint64_t n : {1ULL, 2ULL, 3ULL, 5ULL, 1000ULL, 4096ULL, 4097ULL}) {
         const FeistelPermutation p(n, 3, Stream::LHSPerm, 0, 11);
         std::vector<char> seen(n, 0);
