@@ -205,6 +205,7 @@ void run_solve(const SolveArgs& a) {
     if (!a.times.empty()) {
         pr.outputs.times = parse_times(a.times);
         pr.outputs.grid_points = 0;
+        pr.outputs.series = {"phi", "v", "p", "theta", "wear"};  // --times: every series (DESIGN.md)
     }
     if (!pr.outputs.grid().empty() && pr.outputs.series.empty()) pr.outputs.series = {"phi", "v", "p", "theta", "wear"};
     const auto r = solver::solve(pr);

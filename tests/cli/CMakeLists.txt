@@ -1,0 +1,22 @@
+# Whole-program tests of the thin CLI: exit codes and output formats (DESIGN.md "Command line").
+set(_py /usr/bin/python3)
+set(_scene ${CMAKE_SOURCE_DIR}/ensembles/paper-fig2a.toml)
+add_test(NAME "cli: solve --json prints one JSON object with the contract's fields"
+         COMMAND sh -c "$<TARGET_FILE:tribomc> solve ${_scene} --json --times 1,2,3 > solve.json && ${_py} ${CMAKE_CURRENT_SOURCE_DIR}/check_solve_json.py solve.json")
+add_test(NAME "cli: solve with an out-of-range --set exits 2 naming the key"
+         COMMAND sh -c "$<TARGET_FILE:tribomc> solve ${_scene} --set model.k=1.5 2> err.txt; rc=$?; cat err.txt; test $rc -eq 2 && grep -q 'model.k' err.txt && grep -q '1.5' err.txt")
+add_test(NAME "cli: solve writes a trajectory HDF5 file with --out"
+         COMMAND sh -c "rm -f traj.h5 && $<TARGET_FILE:tribomc> solve ${_scene} --out traj.h5 > /dev/null && ${_py} -c \"import h5py; f = h5py.File('traj.h5'); assert f['series/phi'].shape == f['series/tau'].shape; assert len(f['events/tau']) == 54, len(f['events/tau']); print('ok')\"")
+add_test(NAME "cli: estimate --x -1 prints eq. 27 and both eq. 28 periods"
+         COMMAND sh -c "$<TARGET_FILE:tribomc> estimate --x -1 --json | ${_py} -c \"import json,sys; d = json.load(sys.stdin); assert abs(d['k_eq27'] - 0.986667) < 1e-6 and abs(d['T_eq28_printed'] - 3.986667) < 1e-6 and abs(d['T_first_order'] - 3.973333) < 1e-6, d; print('ok')\"")
+add_test(NAME "cli: estimate with x out of range exits 2"
+         COMMAND sh -c "$<TARGET_FILE:tribomc> estimate --x 3; test $? -eq 2")
+add_test(NAME "cli: solve of a failing sample exits 3 with its reason"
+         COMMAND sh -c "$<TARGET_FILE:tribomc> solve ${_scene} --set solver.max_events=10 --json > fail.json; rc=$?; test $rc -eq 3 && grep -q event_cap fail.json")
+set_tests_properties("cli: solve --json prints one JSON object with the contract's fields"
+  "cli: solve with an out-of-range --set exits 2 naming the key"
+  "cli: solve writes a trajectory HDF5 file with --out"
+  "cli: estimate --x -1 prints eq. 27 and both eq. 28 periods"
+  "cli: estimate with x out of range exits 2"
+  "cli: solve of a failing sample exits 3 with its reason"
+  PROPERTIES LABELS cli WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
