@@ -11,10 +11,20 @@ double classify_window(double horizon, const ClassifyOptions& opt) {
 
 namespace {
 
-std::string pattern_of(const std::vector<Mark>& s, std::size_t from, std::size_t to) {
+std::string raw_pattern(const std::vector<Mark>& s, std::size_t from, std::size_t to) {
     std::string p;
     for (std::size_t i = from; i < to; ++i)
         if (s[i].sym != 'm') p += s[i].sym;
+    return p;
+}
+
+// One cycle's pattern in a canonical rotation (from its first impact at +1, else at −1, else as
+// is), so that samples of the same orbit report the same pattern whatever their phase.
+std::string cycle_pattern(const std::vector<Mark>& s, std::size_t from, std::size_t to) {
+    std::string p = raw_pattern(s, from, to);
+    std::size_t k = p.find('+');
+    if (k == std::string::npos) k = p.find('-');
+    if (k != std::string::npos && k > 0) std::rotate(p.begin(), p.begin() + static_cast<long>(k), p.end());
     return p;
 }
 
@@ -43,9 +53,9 @@ Orbit classify(const std::vector<Mark>& marks, double horizon, const ClassifyOpt
     // The impact pattern of the last cycle is recorded whatever the class.
     const std::size_t qs = symbol_period(s, max_q);
     if (qs > 0) {
-        o.pattern = pattern_of(s, n - qs, n);
+        o.pattern = cycle_pattern(s, n - qs, n);
     } else {
-        o.pattern = pattern_of(s, n > 8 ? n - 8 : 0, n);
+        o.pattern = raw_pattern(s, n > 8 ? n - 8 : 0, n);  // no repeating cycle: the last marks as they came
     }
 
     if (end.failed) {
@@ -85,7 +95,7 @@ Orbit classify(const std::vector<Mark>& marks, double horizon, const ClassifyOpt
         const bool rest_in_cycle =
             std::any_of(s.begin() + static_cast<long>(n - q), s.end(), [](const Mark& m) { return m.sym == 'r'; });
         o.period = T;
-        o.pattern = pattern_of(s, n - q, n);
+        o.pattern = cycle_pattern(s, n - q, n);
         if (rest_in_cycle)
             o.cls = OrbitClass::periodic_other;
         else if (np + nm == 0)

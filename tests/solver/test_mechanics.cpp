@@ -7,6 +7,7 @@
 
 #include "tribomc/model/estimate.hpp"
 #include "tribomc/model/friction.hpp"
+#include "tribomc/solver/classify.hpp"
 #include "tribomc/solver/closed_form.hpp"
 #include "tribomc/solver/solve.hpp"
 
@@ -524,4 +525,77 @@ TEST_CASE("Two-impact estimates: the consistent tau10 gives a near-periodic orbi
         CHECK(d_consistent < 1.5e-3);
         CHECK(d_printed > 1e-2);
     }
+}
+
+TEST_CASE("Stick classes: P1_stick and P2_stick, with canonical patterns", "[mechanics][classify]") {
+    auto pr = fig2a(300.0);
+    pr.params.omega1 = 1.5;
+    pr.params.k = 0.99;  // stick carries the bush to +1; the rebound never reaches −1
+    auto r = solver::solve(pr);
+    REQUIRE(r.ok());
+    CHECK(r.orbit.cls == OrbitClass::P1_stick);
+    CHECK(r.orbit.pattern == "+s");
+    CHECK(r.scalars.period == Approx(3.00011).epsilon(1e-5));
+    pr.params.omega0_sq = 0.0;
+    pr.params.omega1 = 2.5;
+    pr.params.k = 1.0;  // fast shaft: the rebound reaches −1, then stick carries it back to +1
+    r = solver::solve(pr);
+    REQUIRE(r.ok());
+    CHECK(r.orbit.cls == OrbitClass::P2_stick);
+    CHECK(r.orbit.pattern == "+-s");
+    check_invariants(r);
+}
+
+TEST_CASE("Classifier rules and precedence on synthetic marks", "[classify]") {
+    using solver::Mark;
+    solver::ClassifyOptions opt;
+    opt.window = 50.0;
+    std::vector<Mark> m;
+    for (int i = 0; i < 30; ++i) {  // two impacts at +1 per cycle, unequal spacing: periodic_other
+        m.push_back({100.0 - 3.0 * i, '+', 1.0});
+        m.push_back({100.0 - 3.0 * i - 1.0, '+', 0.5});
+    }
+    std::sort(m.begin(), m.end(), [](const Mark& a, const Mark& b) { return a.tau < b.tau; });
+    auto o = solver::classify(m, 100.0, opt, {});
+    CHECK(o.cls == OrbitClass::periodic_other);
+    CHECK(o.pattern == "++");
+    CHECK(o.period == Approx(3.0));
+    // precedence: failed > contact_lost > rest_at_stop > periodic
+    CHECK(solver::classify(m, 100.0, opt, {true, true, true}).cls == OrbitClass::failed);
+    CHECK(solver::classify(m, 100.0, opt, {false, true, true}).cls == OrbitClass::contact_lost);
+    CHECK(solver::classify(m, 100.0, opt, {false, false, true}).cls == OrbitClass::rest_at_stop);
+    // periods that disagree beyond rtol: drifting, but the pattern of the last cycle is kept
+    std::vector<Mark> d;
+    double t = 0.0;
+    for (int i = 0; i < 40; ++i) {
+        t += 2.0 * (1.0 + 0.01 * i);
+        d.push_back({t, '+', 1.0});
+        d.push_back({t + 0.5, '-', 0.3});
+    }
+    o = solver::classify(d, t + 1.0, opt, {});
+    CHECK(o.cls == OrbitClass::drifting);
+    CHECK(o.pattern == "+-");
+    CHECK(std::isnan(o.period));
+    // a rtol looser than the drift across the window (periods grow 1 % a cycle, ~12 cycles) accepts it
+    opt.rtol = 0.25;
+    CHECK(solver::classify(d, t + 1.0, opt, {}).cls == OrbitClass::P2_slip);
+}
+
+TEST_CASE("A load table that unloads opens the contact: contact_lost", "[mechanics][contact]") {
+    auto pr = fig2a(12.0);
+    pr.params.h_U.kind = model::LoadHistory::Kind::Table;
+    pr.params.h_U.times = {0.0, 5.0, 6.0, 8.0, 9.0, 10.0, 11.0};
+    pr.params.h_U.values = {1.0, 1.0, -0.5, -0.5, 1.0, 1.0, -1.0};
+    pr = with_grid(pr, 1201);
+    const auto r = solver::solve(pr);
+    REQUIRE(r.ok());
+    const auto lost = times_of(r, EventKind::ContactLost), back = times_of(r, EventKind::ContactRegained);
+    REQUIRE(lost.size() == 2);
+    REQUIRE(back.size() == 1);
+    CHECK(lost[0] == Approx(5.0 + 2.0 / 3.0).epsilon(1e-12));  // h_U crosses 0 at 5 + 1/1.5
+    CHECK(back[0] == Approx(8.0 + 1.0 / 3.0).epsilon(1e-12));
+    CHECK(lost[1] == Approx(10.5).epsilon(1e-12));
+    CHECK(r.orbit.cls == OrbitClass::contact_lost);
+    for (double p : r.series.p) CHECK(p >= 0.0);
+    check_invariants(r);
 }
