@@ -40,6 +40,7 @@ double peak_rss_mb() {
     return static_cast<double>(u.ru_maxrss) / 1024.0;  // Linux: kilobytes
 }
 constexpr std::int64_t kReadBlock = 1 << 16;
+constexpr double kFlushSeconds = 2.0;  // longest a computed row waits in memory before it is written
 
 int rank_of(MPI_Comm c) {
     int r = 0;
@@ -434,11 +435,15 @@ RunReport run_ensemble(MPI_Comm comm, const RunOptions& o) {
         std::vector<double> x(static_cast<std::size_t>(std::max<std::int64_t>(L.d(), 1)));
         std::vector<double> vals(static_cast<std::size_t>(nS));
         std::int64_t done_since = 0, failed_since = 0;
-        for (Chunk c = sched.next(); !c.empty(); c = sched.next(done_since, failed_since)) {
+        double seconds_since = 0;
+        for (Chunk c = sched.next(); !c.empty(); c = sched.next(done_since, failed_since, seconds_since)) {
             done_since = failed_since = 0;
-            for (std::int64_t b0 = c.begin; b0 < c.end; b0 += cap) {
+            seconds_since = 0;
+            // A block is written when it is full (cap rows) or has been open for flush_seconds,
+            // so a kill loses little work however slow the samples are.
+            for (std::int64_t b0 = c.begin; b0 < c.end; b0 += block.count) {
+                block.reset(L, b0, std::min(cap, c.end - b0));
                 const std::int64_t n = std::min(cap, c.end - b0);
-                block.reset(L, b0, n);
                 const double tc = MPI_Wtime();
                 for (std::int64_t j = 0; j < n; ++j) {
                     sampler.row(b0 + j, block.inputs.data() + j * L.d());
@@ -451,12 +456,13 @@ RunReport run_ensemble(MPI_Comm comm, const RunOptions& o) {
                         acc.add(block.status[static_cast<std::size_t>(j)], block.orbit[static_cast<std::size_t>(j)], vals.data());
                     }
                     if (rank == 0) sched.add_local_progress(1, failed ? 1 : 0);
-                    else {
-                        ++done_since;
-                        failed_since += failed ? 1 : 0;
-                    }
+                    if (MPI_Wtime() - tc > kFlushSeconds) break;
                 }
+                // Workers report per chunk (rank 0 counted its samples one by one above).
+                done_since += block.count;
+                failed_since += std::count(block.status.begin(), block.status.begin() + block.count, std::int8_t{1});
                 compute_seconds += MPI_Wtime() - tc;
+                seconds_since += MPI_Wtime() - tc;
                 pf.write(block);
             }
         }
@@ -471,6 +477,10 @@ RunReport run_ensemble(MPI_Comm comm, const RunOptions& o) {
     MPI_Barrier(comm);
     acc.reduce(comm, 0);
     comm_seconds += MPI_Wtime() - t_red;
+    if (std::getenv("TRIBOMC_DEBUG_TIMING"))
+        std::fprintf(stderr, "rank %d: %lld samples in %lld chunks, compute %.3f s, write %.3f s, chunk wait %.3f s, end barrier+reduce %.3f s\n",
+                     rank, static_cast<long long>(sstats.samples), static_cast<long long>(sstats.chunks), compute_seconds,
+                     io_seconds, sstats.wait_seconds, comm_seconds - sstats.wait_seconds);
 
     double sums[3] = {compute_seconds, io_seconds, comm_seconds}, tot[3] = {0, 0, 0};
     MPI_Reduce(sums, tot, 3, MPI_DOUBLE, MPI_SUM, 0, comm);

@@ -99,18 +99,23 @@ Chunk IntervalSet::take(std::int64_t n) {
     return c;
 }
 
-std::int64_t ChunkPolicy::size(std::int64_t remaining, int ranks) const {
+std::int64_t ChunkPolicy::size(std::int64_t remaining, int ranks, double sps) const {
     const double denom = std::max(1.0, factor * std::max(1, ranks));
     const auto guided = static_cast<std::int64_t>(std::ceil(static_cast<double>(remaining) / denom));
-    return std::clamp<std::int64_t>(guided, std::max<std::int64_t>(1, min_chunk),
-                                    std::max<std::int64_t>(1, std::max(min_chunk, max_chunk)));
+    const std::int64_t lo = std::max<std::int64_t>(1, min_chunk), hi = std::max(lo, max_chunk);
+    std::int64_t n = std::clamp<std::int64_t>(guided, lo, hi);
+    if (sps > 0 && target_seconds > 0) {
+        const double by_time = std::min(static_cast<double>(hi), std::ceil(target_seconds / sps));
+        n = std::max(n, static_cast<std::int64_t>(by_time));
+    }
+    return n;
 }
 
 ChunkDealer::ChunkDealer(IntervalSet todo, ChunkPolicy policy, int ranks)
     : todo_(std::move(todo)), policy_(policy), ranks_(ranks) {}
 
-Chunk ChunkDealer::next() {
-    const Chunk c = todo_.take(policy_.size(todo_.count(), ranks_));
+Chunk ChunkDealer::next(double sps) {
+    const Chunk c = todo_.take(policy_.size(todo_.count(), ranks_, sps));
     if (!c.empty()) ++granted_;
     return c;
 }
@@ -124,7 +129,7 @@ bool Scheduler::thread_level_ok() {
 }
 
 Scheduler::Scheduler(MPI_Comm comm, const IntervalSet& todo, ChunkPolicy policy, bool record_times)
-    : record_times_(record_times) {
+    : record_times_(record_times), prefetch_(policy.prefetch) {
     MPI_Comm_dup(comm, &comm_);  // private tag space: never mixes with HDF5's or the caller's traffic
     MPI_Comm_rank(comm_, &rank_);
     MPI_Comm_size(comm_, &size_);
@@ -151,8 +156,8 @@ Scheduler::~Scheduler() {
 void Scheduler::serve() {
     int active = size_ - 1;  // workers not yet told "no more work"
     MPI_Request req;
-    std::int64_t in[2] = {0, 0};
-    MPI_Irecv(in, 2, MPI_INT64_T, MPI_ANY_SOURCE, kTagRequest, comm_, &req);
+    double in[3] = {0, 0, 0};  // done, failed, seconds (counts as doubles: exact below 2^53)
+    MPI_Irecv(in, 3, MPI_DOUBLE, MPI_ANY_SOURCE, kTagRequest, comm_, &req);
     Backoff backoff;
     while (active > 0) {
         int flag = 0;
@@ -163,19 +168,20 @@ void Scheduler::serve() {
             backoff.pause();
             continue;
         }
-        done_.fetch_add(in[0], std::memory_order_relaxed);
-        failed_.fetch_add(in[1], std::memory_order_relaxed);
+        done_.fetch_add(static_cast<std::int64_t>(in[0]), std::memory_order_relaxed);
+        failed_.fetch_add(static_cast<std::int64_t>(in[1]), std::memory_order_relaxed);
+        const double sps = in[0] > 0 ? in[2] / in[0] : 0.0;
         backoff.reset();
         Chunk c;
         {
             std::lock_guard<std::mutex> lock(mutex_);
-            c = dealer_->next();
+            c = dealer_->next(sps);
         }
         std::int64_t msg[2] = {c.begin, c.end};
         MPI_Send(msg, 2, MPI_INT64_T, st.MPI_SOURCE, kTagGrant, comm_);
         served_.fetch_add(1, std::memory_order_relaxed);
         if (c.empty()) --active;
-        if (active > 0) MPI_Irecv(in, 2, MPI_INT64_T, MPI_ANY_SOURCE, kTagRequest, comm_, &req);
+        if (active > 0) MPI_Irecv(in, 3, MPI_DOUBLE, MPI_ANY_SOURCE, kTagRequest, comm_, &req);
         maybe_progress();
     }
 }
@@ -203,22 +209,31 @@ void Scheduler::add_local_progress(std::int64_t done, std::int64_t failed) {
     if (size_ == 1) maybe_progress();  // with workers the server thread reports
 }
 
-Chunk Scheduler::next(std::int64_t done, std::int64_t failed) {
+Chunk Scheduler::next(std::int64_t done, std::int64_t failed, double seconds) {
     if (told_done_) return {};
     const double t0 = steady_seconds();
     Chunk c;
     if (rank_ == 0) {
-        if (done || failed) add_local_progress(done, failed);
+        // Rank 0 reports its progress per sample (add_local_progress); here `done` sizes chunks only.
+        if (done > 0) sps_ = seconds / static_cast<double>(done);
         std::lock_guard<std::mutex> lock(mutex_);
-        c = dealer_->next();
+        c = dealer_->next(sps_);
     } else {
-        std::int64_t msg[2] = {0, 0};
-        std::int64_t progress[2] = {done, failed};
-        MPI_Request req;
-        MPI_Irecv(msg, 2, MPI_INT64_T, 0, kTagGrant, comm_, &req);
-        MPI_Send(progress, 2, MPI_INT64_T, 0, kTagRequest, comm_);
-        wait_request(req, MPI_STATUS_IGNORE);
-        c = {msg[0], msg[1]};
+        if (!pending_) {
+            post_request(static_cast<double>(done), static_cast<double>(failed), seconds);
+        } else {
+            // A prefetched request already left; these counts ride on the next one.
+            carry_[0] += static_cast<double>(done);
+            carry_[1] += static_cast<double>(failed);
+            carry_[2] += seconds;
+        }
+        wait_request(pending_req_, MPI_STATUS_IGNORE);
+        pending_ = false;
+        c = {grant_[0], grant_[1]};
+        if (!c.empty() && prefetch_) {
+            post_request(carry_[0], carry_[1], carry_[2]);
+            carry_[0] = carry_[1] = carry_[2] = 0;
+        }
     }
     const double t1 = steady_seconds();
     stats_.wait_seconds += t1 - t0;
@@ -232,9 +247,20 @@ Chunk Scheduler::next(std::int64_t done, std::int64_t failed) {
     return c;
 }
 
+void Scheduler::post_request(double done, double failed, double seconds) {
+    if (send_req_ != MPI_REQUEST_NULL) wait_request(send_req_, MPI_STATUS_IGNORE);  // payload reusable
+    report_[0] = done;
+    report_[1] = failed;
+    report_[2] = seconds;
+    MPI_Irecv(grant_, 2, MPI_INT64_T, 0, kTagGrant, comm_, &pending_req_);
+    MPI_Isend(report_, 3, MPI_DOUBLE, 0, kTagRequest, comm_, &send_req_);
+    pending_ = true;
+}
+
 void Scheduler::finish() {
     if (finished_) return;
     finished_ = true;
+    if (send_req_ != MPI_REQUEST_NULL) wait_request(send_req_, MPI_STATUS_IGNORE);
     if (server_.joinable()) server_.join();
     stats_.served = served_.load();
 }

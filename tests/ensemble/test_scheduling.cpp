@@ -54,6 +54,10 @@ TEST_CASE("ChunkPolicy is guided: remaining/(factor*ranks), clamped to [min_chun
     CHECK(p.size(33, 4) == 5);      // ceil(33/8)
     CHECK(p.size(3, 4) == 2);       // min_chunk
     CHECK(p.size(0, 4) == 2);
+    p.target_seconds = 0.1;
+    CHECK(p.size(1000, 4, 0.01) == 100);  // max_chunk still caps
+    CHECK(p.size(33, 4, 0.01) == 10);     // at least 0.1 s of work at 0.01 s/sample
+    CHECK(p.size(33, 4, 1.0) == 5);       // slow samples: guided
 }
 
 TEST_CASE("ChunkDealer hands out every index exactly once, big chunks first") {

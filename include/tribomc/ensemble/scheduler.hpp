@@ -59,20 +59,27 @@ private:
     std::int64_t count_ = 0;
 };
 
-/// Guided chunk sizes: ceil(remaining / (factor · ranks)) clamped to [min_chunk, max_chunk].
-/// max_chunk bounds the work lost to a kill (rows are written at chunk ends) and the chunk buffer.
+/// Guided chunk sizes: ceil(remaining / (factor · ranks)) clamped to [min_chunk, max_chunk], but
+/// at least target_seconds of work when the requesting rank's seconds per sample are known (so
+/// cheap samples come in chunks big enough that a request per chunk costs nothing, and the last
+/// chunks stay about target_seconds long). max_chunk bounds the work lost to a kill.
 struct ChunkPolicy {
     std::int64_t min_chunk = 1;
-    std::int64_t max_chunk = 512;
+    std::int64_t max_chunk = 65536;
     double factor = 2.0;
-    std::int64_t size(std::int64_t remaining, int ranks) const;
+    double target_seconds = 0.1;
+    /// Workers ask for their next chunk as soon as they receive one, so the round trip to rank 0
+    /// overlaps their computation (rank 0's server thread may wait for a core on a busy node).
+    /// Costs at most one reserved chunk per worker at the end, which guided sizes keep small.
+    bool prefetch = true;
+    std::int64_t size(std::int64_t remaining, int ranks, double seconds_per_sample = 0.0) const;
 };
 
 /// The pure part of the scheduler (no MPI): hands out chunks from an IntervalSet.
 class ChunkDealer {
 public:
     ChunkDealer(IntervalSet todo, ChunkPolicy policy, int ranks);
-    Chunk next();
+    Chunk next(double seconds_per_sample = 0.0);
     std::int64_t remaining() const { return todo_.count(); }
     std::int64_t granted() const { return granted_; }
 
@@ -105,7 +112,9 @@ public:
     /// The next chunk for the calling rank (main thread only); empty when all work is handed out.
     /// `done` and `failed` are the samples this rank finished (and of those, failed) since its
     /// previous call: they travel with the request and feed the progress counters on rank 0.
-    Chunk next(std::int64_t done = 0, std::int64_t failed = 0);
+    /// `seconds` is the compute time of those samples (sizes the next chunks, ChunkPolicy). On
+    /// rank 0 the counts only size chunks: rank 0 reports progress with add_local_progress().
+    Chunk next(std::int64_t done = 0, std::int64_t failed = 0, double seconds = 0.0);
     /// Rank 0 only: count samples finished by rank 0 itself as they finish (finer than per chunk).
     void add_local_progress(std::int64_t done, std::int64_t failed);
     /// Rank 0 only: called with (done, failed) totals at most every `interval` seconds, from the
@@ -127,6 +136,15 @@ private:
     bool record_times_ = false;
     bool finished_ = false;
     bool told_done_ = false;
+    bool prefetch_ = true;
+    bool pending_ = false;              // a worker's request is in flight
+    MPI_Request pending_req_ = MPI_REQUEST_NULL;
+    std::int64_t grant_[2] = {0, 0};    // where the pending grant lands
+    double report_[3] = {0, 0, 0};      // the pending request's payload (must outlive the Isend)
+    double carry_[3] = {0, 0, 0};       // done, failed, seconds waiting for the next request
+    double sps_ = 0.0;                  // rank 0: its own last seconds per sample
+    MPI_Request send_req_ = MPI_REQUEST_NULL;
+    void post_request(double done, double failed, double seconds);
     std::unique_ptr<ChunkDealer> dealer_;  // rank 0
     std::mutex mutex_;                     // guards dealer_ between main and server thread
     std::thread server_;
