@@ -276,7 +276,7 @@ void Driver::enter_rest_or_slip_at_plus_stop() {
     mode_ = Mode::Rest;  // for the pressure's sliding factor
     const double p = cur_pressure(fr_.Psi(0.0) * m_.omega1);
     const double F = -w2_ + fr_.Psi(0.0) * p;
-    if (F > 0.0) {
+    if (F >= 0.0) {  // pressing into the stop, or in equilibrium against it
         log(EventKind::RestBegin, +1, 0.0, 0.0);
         marks_.push_back({t_, 'r', 1.0});
         return;
@@ -319,7 +319,8 @@ void Driver::impact(int stop) {
         const double p = cur_pressure(psi0 * m_.omega1);
         mode_ = Mode::Slip;
         const double F = -w2_ + psi0 * p;
-        if (F > 0.0 && (vplus == 0.0 || m_.k < 1.0)) {
+        // F = 0 with v⁺ = 0: the bush is in equilibrium against the stop, which is a rest too.
+        if ((F > 0.0 && (vplus == 0.0 || m_.k < 1.0)) || (F == 0.0 && vplus == 0.0)) {
             double dt = 0.0;
             const double u = std::fabs(vplus);
             if (u > 0.0) {
