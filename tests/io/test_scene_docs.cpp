@@ -96,3 +96,63 @@ TEST_CASE("Every canonical model parameter is a documented [model] key", "[io][s
         CHECK(found);
     }
 }
+
+namespace {
+
+// Member names of `struct NAME { ... };` in a header: lines "    TYPE name = default;".
+std::vector<std::string> struct_fields(const std::string& header, const std::string& name) {
+    std::ifstream in(std::string(TRIBOMC_SOURCE_DIR "/include/tribomc/") + header);
+    REQUIRE(in.good());
+    std::vector<std::string> fields;
+    std::string line;
+    bool inside = false;
+    while (std::getline(in, line)) {
+        if (line.rfind("struct " + name + " {", 0) == 0) inside = true;
+        else if (inside && line.rfind("};", 0) == 0) break;
+        else if (inside) {
+            const auto t = trim(line.substr(0, line.find("//")));
+            if (t.empty() || t.find('(') != std::string::npos || t.find(';') == std::string::npos) continue;  // methods
+            // Drop template arguments (their commas are not declarator commas) and initialisers'
+            // braces, then "TYPE a = 1, b = 2" declares a and b.
+            std::string d;
+            int depth = 0;
+            for (char c : t.substr(0, t.find(';'))) {
+                if (c == '<' || c == '{') ++depth;
+                else if (c == '>' || c == '}') --depth;
+                else if (depth == 0) d += c;
+            }
+            std::istringstream parts(d);
+            std::string part;
+            while (std::getline(parts, part, ',')) {
+                std::string p = trim(part.substr(0, part.find('=')));
+                fields.push_back(p.substr(p.find_last_of(' ') + 1));
+            }
+        }
+    }
+    return fields;
+}
+
+}  // namespace
+
+TEST_CASE("Every field of the solver, classify and output options is a scene key", "[io][scene][docs]") {
+    // A field added to options.hpp without a key cannot be set from a scene or --set: add one
+    // entry to solver_keys()/classify_keys()/outputs_keys() in src/io/scene_keys.cpp and its row
+    // here in docs/scenes.md.
+    const auto& keys = tribomc::io::scene_key_docs();
+    auto is_key = [&](const std::string& section, const std::string& key) {
+        for (const auto& k : keys)
+            if (k.section == section && k.key == key) return true;
+        return false;
+    };
+    const std::vector<std::pair<std::string, std::string>> structs = {
+        {"SolverOptions", "solver"}, {"ClassifyOptions", "classify"}, {"OutputOptions", "outputs"}};
+    for (const auto& [name, section] : structs) {
+        const auto fields = struct_fields("solver/options.hpp", name);
+        REQUIRE(fields.size() >= 2);
+        for (const auto& f : fields) {
+            const std::string key = f.rfind("grid_", 0) == 0 ? "grid" : f;  // grid_start/stop/points: outputs.grid
+            INFO(name << "::" << f << " needs the scene key " << section << "." << key);
+            CHECK(is_key(section, key));
+        }
+    }
+}
