@@ -31,7 +31,8 @@ void LinearFlow::cs(double t, double& E, double& C, double& S) const {
 
 double LinearFlow::J(double t, double E, double C, double S) const {
     const double x = w2_ * t * t;
-    if (x >= 1.0) return (1.0 - E * (C - alpha_ * S)) / w2_;
+    // Closed form where its cancellation costs at most ~10 ulp (ω0²t² ≥ 0.1), series below.
+    if (x >= 0.1) return (1.0 - E * (C - alpha_ * S)) / w2_;
     // Taylor series of J(t): b_n = J_n t^n, b_2 = t²/2, b_{n+2} = (2αt(n+1)b_{n+1} − ω0²t² b_n)/((n+2)(n+1)).
     // α ≥ 0 on every branch (β = εp ≥ 0) and ω0²t² < 1, so the terms do not cancel badly.
     double bm1 = 0.0, b = 0.5 * t * t, sum = b;

@@ -59,26 +59,30 @@ namespace tribomc::solver::detail {
 /// bisection otherwise (Numerical Recipes' rtsafe idea); returns the right end (g ≥ 0).
 template <class GD>
 double bracket_root_newton(GD&& gd, double l, double gl, double r, double gr, int& iters, int max_iter = 100) {
+    constexpr double eps = std::numeric_limits<double>::epsilon();
     iters = 0;
     double x = (std::fabs(gl) < std::fabs(gr)) ? l : r;
     double dg = 0.0;
     double gx = gd(x, dg);
     ++iters;
     double dx_old = r - l, dx = dx_old;
+    bool converged = false;
     while (iters < max_iter) {
+        if (gx == 0.0) return x;  // an exact zero: g(x) ≥ 0 and the crossing is here
         const double width = r - l;
-        if (!(width > 2.0 * std::numeric_limits<double>::epsilon() * std::max(std::fabs(l), std::fabs(r))) ||
-            width <= std::numeric_limits<double>::min())
+        if (!(width > 2.0 * eps * std::max(std::fabs(l), std::fabs(r))) || width <= std::numeric_limits<double>::min())
             break;
-        double xn;
         const bool newton_ok = dg != 0.0 && std::isfinite(dg);
-        xn = newton_ok ? x - gx / dg : 0.5 * (l + r);
-        if (!newton_ok || !(xn > l && xn < r) || std::fabs(2.0 * gx) > std::fabs(dx_old * dg)) {
-            xn = 0.5 * (l + r);  // bisection when Newton leaves the bracket or converges slowly
+        if (newton_ok && std::fabs(gx / dg) <= 2.0 * eps * std::fabs(x)) {
+            converged = true;  // the Newton step is below round-off
+            break;
         }
+        double xn = newton_ok ? x - gx / dg : 0.5 * (l + r);
+        if (!newton_ok || !(xn > l && xn < r) || std::fabs(2.0 * gx) > std::fabs(dx_old * dg))
+            xn = 0.5 * (l + r);  // bisection when Newton leaves the bracket or converges slowly
+        if (xn == l || xn == r) break;
         dx_old = dx;
         dx = xn - x;
-        if (xn == l || xn == r) break;
         x = xn;
         gx = gd(x, dg);
         ++iters;
@@ -89,22 +93,32 @@ double bracket_root_newton(GD&& gd, double l, double gl, double r, double gr, in
             l = x;
             gl = gx;
         }
-        if (std::fabs(dx) <= 4.0 * std::numeric_limits<double>::epsilon() * std::fabs(x)) {
-            // Converged: one probe on the other side of x closes the bracket to one ulp.
-            const double probe = gx >= 0.0 ? std::nextafter(x, l) : std::nextafter(x, r);
-            double d2;
-            const double gp = gd(probe, d2);
-            ++iters;
-            if (gx >= 0.0 && gp < 0.0) return x;
-            if (gx < 0.0 && gp >= 0.0) return probe;
-            if (gp >= 0.0) {
-                r = probe;
-                gr = gp;
-            } else {
-                l = probe;
-                gl = gp;
-            }
+        if (std::fabs(dx) <= 4.0 * eps * std::fabs(x)) {
+            converged = true;
             break;
+        }
+    }
+    if (converged) {
+        // One probe on the other side of x closes the bracket to one ulp.
+        const double probe = gx >= 0.0 ? std::nextafter(x, l) : std::nextafter(x, r);
+        double d2;
+        const double gp = gd(probe, d2);
+        ++iters;
+        if (gx >= 0.0 && gp < 0.0) return x;
+        if (gx < 0.0 && gp >= 0.0) return probe;
+        if (gx >= 0.0) {
+            r = x;
+            gr = gx;
+        } else {
+            l = x;
+            gl = gx;
+        }
+        if (gp >= 0.0) {
+            r = probe;
+            gr = gp;
+        } else {
+            l = probe;
+            gl = gp;
         }
     }
     // Not closed by Newton (rare): finish on the remaining bracket without derivatives.

@@ -126,8 +126,9 @@ private:
     double h_ = 0.0;
     std::vector<double> bps_;
 
-    // closed-form workspace
+    // closed-form workspace: critical points
     std::vector<double> zv_, za_;
+    std::vector<std::pair<double, double>> marks_pending_;
 
     // accumulators
     double int_p_ = 0.0, p_max_ = -kInf, theta_max_ = 0.0;
@@ -438,33 +439,6 @@ namespace {
 // δ in φ moves the crossing by √δ), while the touch is the stable answer: the impact has v ≈ 0.
 constexpr double kGraze = 1e-14;
 
-// First root of g on (0, H] with g(l) < 0 ≤ g(r) on a monotone interval between critical points.
-// gd(t, dg) returns g(t) and its derivative (used by the safeguarded Newton polish).
-template <class GD>
-double first_root(GD&& gd, const std::vector<double>& crit, double H, double limit, long& evals) {
-    double dummy;
-    auto g = [&](double t) { return gd(t, dummy); };
-    double l = 0.0, gl = g(0.0);
-    ++evals;
-    for (std::size_t i = 0; i <= crit.size(); ++i) {
-        double r = i < crit.size() ? std::min(crit[i], H) : H;
-        if (l >= limit) break;
-        if (r <= l) continue;
-        const double gr = g(r);
-        ++evals;
-        if (gl < 0.0 && i < crit.size() && r < H && std::fabs(gr) <= kGraze) return r;  // touch
-        if (gl < 0.0 && gr >= 0.0) {
-            int it = 0;
-            const double root = detail::bracket_root_newton(gd, l, gl, r, gr, it);
-            evals += it;
-            return root;
-        }
-        l = r;
-        gl = gr;
-        if (r >= H) break;
-    }
-    return kInf;
-}
 }  // namespace
 
 Hit Driver::cf_slip(double tmax) {
@@ -478,55 +452,80 @@ Hit Driver::cf_slip(double tmax) {
     long ev = 0;
     double best = kInf;
     Hit hit;
-    if (pr_.effects.impacts) {
-        const double phi0 = phi_;
-        auto gp = [&](double s, double& dg) {
-            double d, v, a;
-            L.eval(s, d, v, a);
-            dg = v;
-            return (phi0 - 1.0) + d;
-        };
-        auto gm = [&](double s, double& dg) {
-            double d, v, a;
-            L.eval(s, d, v, a);
-            dg = -v;
-            return (-1.0 - phi0) - d;
-        };
-        const double sp = first_root(gp, zv_, H, best, ev);
-        if (sp < best) {
-            best = sp;
-            hit = {HitKind::StopPlus};
-        }
-        const double sm = first_root(gm, zv_, H, best, ev);
-        if (sm < best) {
-            best = sm;
-            hit = {HitKind::StopMinus};
-        }
-    }
-    struct Lv {
+    // The event functions: φ − 1 and −1 − φ (monotone between zeros of v), ±(v − level) for the
+    // branch's velocity levels (monotone between zeros of a). Walk the merged critical points in
+    // time order, one closed-form evaluation per point serving every function, and stop at the
+    // first interval where one of them changes sign: the work is proportional to the distance to
+    // the next event, not to the segment length. Only the bracket(s) of that interval are polished.
+    struct Fn {
+        HitKind kind;
         double level;
-        int dir;
-    } lv[2];
-    int nl = 0;
-    switch (br_) {
-        case Branch::A: lv[nl++] = {fr_.v_low(), +1}; break;
-        case Branch::B: lv[nl++] = {m_.omega1, +1}; lv[nl++] = {fr_.v_low(), -1}; break;
-        case Branch::C: lv[nl++] = {m_.omega1, -1}; lv[nl++] = {fr_.v_high(), +1}; break;
-        case Branch::D: lv[nl++] = {fr_.v_high(), -1}; break;
+        int dir;   // for levels: +1 reaching from below, −1 from above
+        bool phi;  // a stop function (touch only at zeros of v) or a level (at zeros of a)
+    } fn[4];
+    int nf = 0;
+    if (pr_.effects.impacts) {
+        fn[nf++] = {HitKind::StopPlus, 1.0, +1, true};
+        fn[nf++] = {HitKind::StopMinus, -1.0, -1, true};
     }
-    for (int i = 0; i < nl; ++i) {
-        const double lev = lv[i].level;
-        const int d = lv[i].dir;
-        auto gv = [&](double x, double& dg) {
-            const double v = L.velocity(x);
-            dg = d * L.acceleration(x);
-            return d * (v - lev);
-        };
-        const double s = first_root(gv, za_, H, best, ev);
-        if (s < best) {
-            best = s;
-            hit = {HitKind::Level, lev, d};
+    switch (br_) {
+        case Branch::A: fn[nf++] = {HitKind::Level, fr_.v_low(), +1, false}; break;
+        case Branch::B:
+            fn[nf++] = {HitKind::Level, m_.omega1, +1, false};
+            fn[nf++] = {HitKind::Level, fr_.v_low(), -1, false};
+            break;
+        case Branch::C:
+            fn[nf++] = {HitKind::Level, m_.omega1, -1, false};
+            fn[nf++] = {HitKind::Level, fr_.v_high(), +1, false};
+            break;
+        case Branch::D: fn[nf++] = {HitKind::Level, fr_.v_high(), -1, false}; break;
+    }
+    const double phi0 = phi_;
+    auto value = [&](const Fn& f, double d, double v) {
+        if (f.phi) return f.dir > 0 ? (phi0 - 1.0) + d : (-1.0 - phi0) - d;
+        return f.dir * (v - f.level);
+    };
+    double gprev[4];
+    for (int k = 0; k < nf; ++k) gprev[k] = value(fn[k], 0.0, v_);
+    std::size_t iv = 0, ia = 0;
+    double xprev = 0.0;
+    while (best == kInf) {
+        // next merged point: a zero of v, a zero of a, or the end of the segment
+        const double zvn = iv < zv_.size() ? zv_[iv] : kInf, zan = ia < za_.size() ? za_[ia] : kInf;
+        const double x = std::min({zvn, zan, H});
+        const bool at_zv = x == zvn && x < H, at_za = x == zan && x < H;
+        if (x == zvn) ++iv;
+        if (x == zan) ++ia;
+        double d, v, a;
+        L.eval(x, d, v, a);
+        ++ev;
+        if (at_zv && a < 0.0) marks_pending_.push_back({x, phi_ + d});  // maxima of φ, for the classifier
+        for (int k = 0; k < nf; ++k) {
+            const double gl = gprev[k], gr = value(fn[k], d, v);
+            gprev[k] = gr;
+            if (!(gl < 0.0)) continue;
+            double root = kInf;
+            if (((fn[k].phi && at_zv) || (!fn[k].phi && at_za)) && std::fabs(gr) <= kGraze) {
+                root = x;  // a touch at a turning point
+            } else if (gr >= 0.0) {
+                const Fn f = fn[k];
+                auto gd = [&](double t, double& dg) {
+                    double dd, vv, aa;
+                    L.eval(t, dd, vv, aa);
+                    dg = f.phi ? f.dir * vv : f.dir * aa;
+                    return value(f, dd, vv);
+                };
+                int it = 0;
+                root = detail::bracket_root_newton(gd, xprev, gl, x, gr, it);
+                ev += it;
+            }
+            if (root < best) {
+                best = root;
+                hit = {fn[k].kind, fn[k].phi ? 0.0 : fn[k].level, fn[k].phi ? 0 : fn[k].dir};
+            }
         }
+        if (x >= H) break;
+        xprev = x;
     }
     const double s = best < kInf ? best : H;
     // outputs on (t, t + s]
@@ -537,11 +536,12 @@ Hit Driver::cf_slip(double tmax) {
         record(grid_[gi_], phi_ + d, vv, p, 0.0, wear);
         ++gi_;
     }
-    for (double zt : zv_)
-        if (zt < s && L.acceleration(zt) < 0.0) marks_.push_back({t_ + zt, 'm', phi_ + L.dphi(zt)});
+    for (const auto& mk : marks_pending_)
+        if (mk.first < s) marks_.push_back({t_ + mk.first, 'm', mk.second});
+    marks_pending_.clear();
     double d, vv, a;
     L.eval(s, d, vv, a);
-    ev += 1 + static_cast<long>(zv_.size() + za_.size());
+    ev += 1;
     R_.work.rhs_evals += ev;
     ++R_.work.steps;
     int_p_ += p * s;
