@@ -79,7 +79,7 @@ void JsonWriter::newline_indent(std::size_t depth) {
     out_.append(depth * static_cast<std::size_t>(indent_), ' ');
 }
 
-void JsonWriter::before_value() {
+void JsonWriter::before_value(bool container) {
     if (stack_.empty()) {
         if (top_done_) throw std::logic_error("JsonWriter: a second top-level value");
         top_done_ = true;
@@ -92,7 +92,15 @@ void JsonWriter::before_value() {
         return;  // key() already wrote the separator
     }
     if (l.count++ > 0) out_ += ',';
-    if (indent_ >= 0) newline_indent(stack_.size());
+    if (indent_ < 0) return;
+    // Pretty: numbers and strings of an array stay on one line ([0, 0.05, 0.1]); objects and
+    // arrays inside an array start a line each, so a long series stays readable.
+    if (container || l.has_container) {
+        l.has_container = true;
+        newline_indent(stack_.size());
+    } else if (l.count > 1) {
+        out_ += ' ';
+    }
 }
 
 JsonWriter& JsonWriter::key(std::string_view k) {
@@ -108,14 +116,14 @@ JsonWriter& JsonWriter::key(std::string_view k) {
 }
 
 JsonWriter& JsonWriter::begin_object() {
-    before_value();
+    before_value(true);
     out_ += '{';
     stack_.push_back({true});
     return *this;
 }
 
 JsonWriter& JsonWriter::begin_array() {
-    before_value();
+    before_value(true);
     out_ += '[';
     stack_.push_back({false});
     return *this;
@@ -134,9 +142,9 @@ JsonWriter& JsonWriter::end_object() {
 JsonWriter& JsonWriter::end_array() {
     if (stack_.empty() || stack_.back().object)
         throw std::logic_error("JsonWriter: end_array() without a matching begin_array()");
-    const bool any = stack_.back().count > 0;
+    const bool lines = stack_.back().has_container;
     stack_.pop_back();
-    if (indent_ >= 0 && any) newline_indent(stack_.size());
+    if (indent_ >= 0 && lines) newline_indent(stack_.size());
     out_ += ']';
     return *this;
 }

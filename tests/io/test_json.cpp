@@ -28,9 +28,12 @@ TEST_CASE("JsonWriter builds nested objects and arrays compactly", "[io][json]")
 
 TEST_CASE("JsonWriter indents when asked", "[io][json]") {
     JsonWriter w(2);
-    w.begin_object().field("a", 1).key("b").begin_array().value("x").end_array().key("c").begin_object().end_object();
+    w.begin_object().field("a", 1).key("b").begin_array().value("x").value(2.5).end_array();
+    w.key("c").begin_object().end_object();
+    w.key("d").begin_array().begin_object().field("t", 1).end_object().value(3).end_array();
     w.end_object();
-    CHECK(w.str() == "{\n  \"a\": 1,\n  \"b\": [\n    \"x\"\n  ],\n  \"c\": {}\n}");
+    CHECK(w.str() ==
+          "{\n  \"a\": 1,\n  \"b\": [\"x\", 2.5],\n  \"c\": {},\n  \"d\": [\n    {\n      \"t\": 1\n    },\n    3\n  ]\n}");
 }
 
 TEST_CASE("JsonWriter writes NaN and infinities as null", "[io][json]") {

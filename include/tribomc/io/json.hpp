@@ -29,7 +29,8 @@ namespace tribomc::io {
 
 class JsonWriter {
 public:
-    /// indent < 0: compact, one line. indent >= 0: one member per line, `indent` spaces per level.
+    /// indent < 0: compact, one line. indent >= 0: one object member per line, `indent` spaces
+    /// per level; arrays of numbers or strings stay on one line, arrays of containers do not.
     explicit JsonWriter(int indent = -1) : indent_(indent) {}
 
     JsonWriter& begin_object();
@@ -80,13 +81,14 @@ private:
     JsonWriter& boolean(bool b);
     JsonWriter& integer(long long x);
     JsonWriter& unsigned_integer(unsigned long long x);
-    void before_value();   // separator, indentation, key bookkeeping
+    void before_value(bool container = false);  // separator, indentation, key bookkeeping
     void newline_indent(std::size_t depth);
 
     struct Level {
         bool object;
         std::size_t count = 0;
         bool have_key = false;
+        bool has_container = false;  // an array holding objects/arrays: one element per line
     };
     int indent_;
     std::string out_;
