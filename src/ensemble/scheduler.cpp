@@ -104,10 +104,12 @@ std::int64_t ChunkPolicy::size(std::int64_t remaining, int ranks, double sps) co
     const auto guided = static_cast<std::int64_t>(std::ceil(static_cast<double>(remaining) / denom));
     const std::int64_t lo = std::max<std::int64_t>(1, min_chunk), hi = std::max(lo, max_chunk);
     std::int64_t n = std::clamp<std::int64_t>(guided, lo, hi);
-    if (sps > 0 && target_seconds > 0) {
-        const double by_time = std::min(static_cast<double>(hi), std::ceil(target_seconds / sps));
-        n = std::max(n, static_cast<std::int64_t>(by_time));
-    }
+    if (sps <= 0) return probe > 0 ? std::min(n, std::max(lo, probe)) : n;
+    auto samples_in = [&](double seconds) {
+        return static_cast<std::int64_t>(std::min(static_cast<double>(hi), std::ceil(seconds / sps)));
+    };
+    if (max_seconds > 0) n = std::min(n, std::max(lo, samples_in(max_seconds)));
+    if (target_seconds > 0) n = std::max(n, samples_in(target_seconds));
     return n;
 }
 

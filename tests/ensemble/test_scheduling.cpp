@@ -49,6 +49,8 @@ TEST_CASE("ChunkPolicy is guided: remaining/(factor*ranks), clamped to [min_chun
     p.min_chunk = 2;
     p.max_chunk = 100;
     p.factor = 2.0;
+    p.probe = 0;
+    p.max_seconds = 0;
     CHECK(p.size(1000, 4) == 100);  // 125 clamped
     CHECK(p.size(400, 4) == 50);
     CHECK(p.size(33, 4) == 5);      // ceil(33/8)
@@ -58,12 +60,23 @@ TEST_CASE("ChunkPolicy is guided: remaining/(factor*ranks), clamped to [min_chun
     CHECK(p.size(1000, 4, 0.01) == 100);  // max_chunk still caps
     CHECK(p.size(33, 4, 0.01) == 10);     // at least 0.1 s of work at 0.01 s/sample
     CHECK(p.size(33, 4, 1.0) == 5);       // slow samples: guided
+    p.max_seconds = 2.0;
+    CHECK(p.size(1000, 4, 0.5) == 4);     // at most 2 s of work
+}
+
+TEST_CASE("ChunkPolicy probes a rank's cost with a few samples before sizing by time") {
+    ChunkPolicy p;  // defaults
+    CHECK(p.size(100000, 2) == p.probe);
+    CHECK(p.size(100000, 2, 1e-5) == 12500);  // guided 100000/8, between 0.1 s and 1 s of work
+    CHECK(p.size(100000, 2, 1e-2) == 100);    // capped at 1 s of work
+    CHECK(p.size(100, 2, 1e-3) == 100);       // at least 0.1 s of work (take() stops at the end)
 }
 
 TEST_CASE("ChunkDealer hands out every index exactly once, big chunks first") {
     ChunkPolicy p;
     p.min_chunk = 1;
     p.max_chunk = 1000;
+    p.probe = 0;
     ChunkDealer d(IntervalSet::range(10000), p, 4);
     std::vector<int> hits(10000, 0);
     std::vector<std::int64_t> sizes;
@@ -72,7 +85,7 @@ TEST_CASE("ChunkDealer hands out every index exactly once, big chunks first") {
         for (std::int64_t i = c.begin; i < c.end; ++i) ++hits[static_cast<std::size_t>(i)];
     }
     for (int h : hits) REQUIRE(h == 1);
-    CHECK(sizes.front() == 1000);
+    CHECK(sizes.front() == 625);  // 10000 / (4 · 4)
     CHECK(sizes.back() == 1);
     for (std::size_t k = 1; k < sizes.size(); ++k) CHECK(sizes[k] <= sizes[k - 1]);
     CHECK(d.granted() == static_cast<std::int64_t>(sizes.size()));

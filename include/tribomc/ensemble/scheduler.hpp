@@ -59,15 +59,18 @@ private:
     std::int64_t count_ = 0;
 };
 
-/// Guided chunk sizes: ceil(remaining / (factor · ranks)) clamped to [min_chunk, max_chunk], but
-/// at least target_seconds of work when the requesting rank's seconds per sample are known (so
-/// cheap samples come in chunks big enough that a request per chunk costs nothing, and the last
-/// chunks stay about target_seconds long). max_chunk bounds the work lost to a kill.
+/// Chunk sizes: guided, ceil(remaining / (factor · ranks)) clamped to [min_chunk, max_chunk], and
+/// bounded in time by the requesting rank's measured seconds per sample: at least target_seconds
+/// of work (cheap samples come in chunks big enough that a request costs nothing) and at most
+/// max_seconds (a slow or overloaded rank never holds a long tail). Before a rank's cost is known
+/// its chunk is `probe` samples. max_chunk also bounds the work lost to a kill.
 struct ChunkPolicy {
     std::int64_t min_chunk = 1;
     std::int64_t max_chunk = 65536;
-    double factor = 2.0;
+    double factor = 4.0;
     double target_seconds = 0.1;
+    double max_seconds = 1.0;
+    std::int64_t probe = 4;  // 0: no probing (guided from the first chunk)
     /// Workers ask for their next chunk as soon as they receive one, so the round trip to rank 0
     /// overlaps their computation (rank 0's server thread may wait for a core on a busy node).
     /// Costs at most one reserved chunk per worker at the end, which guided sizes keep small.
