@@ -55,7 +55,9 @@ struct RunReport {
     int exit_code = 0;             // 0, or 3 when some samples failed
 };
 
-/// Run the ensemble. Collective over `comm`. Throws ConfigError (the same on every rank) for bad
+/// Run the ensemble. With the environment variable TRIBOMC_DEBUG_TIMING set, every rank prints its
+/// samples, chunks, compute, write and wait seconds to stderr (TRIBOMC_TEST_SLOW_RANK0=SECONDS makes
+/// rank 0's first sample sleep, a test hook for the scheduler). Collective over `comm`. Throws ConfigError (the same on every rank) for bad
 /// input: the scene, --set, an existing output without --resume/--force, a --resume of a file
 /// made from another scene. Needs MPI initialised with MPI_THREAD_MULTIPLE when comm has > 1 rank.
 RunReport run_ensemble(MPI_Comm comm, const RunOptions& options);
