@@ -1,0 +1,72 @@
+#!/usr/bin/python3
+"""Work-precision diagram from `tribomc work-precision` output (docs/work-precision.md).
+
+Usage: /usr/bin/python3 scripts/plot_work_precision.py DIR/work_precision.csv OUT.png
+
+Two panels, error of p and of theta(1,.) (MODEL.md's norm, max over the output grid) against the
+median wall time per run, log-log, one line per method; the default settings as a star, the
+confirming method's difference to the reference as a dotted floor. Runs whose events do not match
+the reference's are drawn as open markers at their error.
+"""
+import csv
+import sys
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+
+STYLE = {
+    "rk": ("rtol (RK)", "tab:gray", "o"),
+    "modal-none": ("modal, no tail (M)", "tab:red", "v"),
+    "modal-quasistatic": ("modal, quasi-static tail (M)", "tab:orange", "^"),
+    "modal-memory": ("modal, memory tail (M)", "tab:blue", "s"),
+    "pde": ("PDE, Chebyshev points", "tab:green", "D"),
+    "direct": ("direct O(N^2), step", "tab:purple", "P"),
+    "scipy": ("scipy baseline (Radau), rtol", "k", "x"),
+}
+
+
+def read(path):
+    with open(path, newline="") as f:
+        return list(csv.DictReader(f))
+
+
+def main():
+    if len(sys.argv) < 3:
+        sys.exit(__doc__)
+    rows = read(sys.argv[1])
+    extra = read(sys.argv[3]) if len(sys.argv) > 3 else []  # optional: bench/scipy_scan.csv
+    fig, axes = plt.subplots(1, 2, figsize=(11, 4.6), sharex=True)
+    for ax, col, name in ((axes[0], "err_p", "p"), (axes[1], "err_theta", "θ(1,τ)")):
+        for method, (label, color, marker) in STYLE.items():
+            pts = [r for r in rows if r["method"] == method and r["status"] == "ok"]
+            if method == "scipy":
+                pts = [r for r in extra if r.get("status", "ok") == "ok"]
+            if not pts:
+                continue
+            x = [float(r["wall_median_s"]) for r in pts]
+            y = [max(float(r[col]), 1e-16) for r in pts]
+            ax.loglog(x, y, marker=marker, color=color, label=label, lw=1.2, ms=5)
+            for r, xi, yi in zip(pts, x, y):
+                if int(r.get("events_unmatched", "0") or 0) > 0:
+                    ax.plot([xi], [yi], marker="o", mfc="none", mec="k", ms=10)
+        for r in rows:
+            if r["method"] == "default":
+                ax.loglog([float(r["wall_median_s"])], [max(float(r[col]), 1e-16)], "*", color="k", ms=14,
+                          label="default settings")
+            if r["method"] == "confirm":
+                ax.axhline(max(float(r[col]), 1e-16), color="k", ls=":", lw=1,
+                           label="reference vs " + r["knob"].split(":")[0])
+        ax.axhline(1e-6, color="0.6", ls="--", lw=0.8)
+        ax.set_xlabel("median wall time per run [s]")
+        ax.set_ylabel("error of " + name + " (max over the grid)")
+        ax.grid(True, which="major", alpha=0.3)
+    axes[1].legend(fontsize=7, loc="best")
+    fig.suptitle("Work-precision, Figure 3 scene (error against cost, log-log)")
+    fig.tight_layout()
+    fig.savefig(sys.argv[2], dpi=110)
+
+
+if __name__ == "__main__":
+    main()

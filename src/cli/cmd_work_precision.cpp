@@ -1,0 +1,125 @@
+// `tribomc work-precision SCENE [--set KEY=VALUE]... [--out DIR] [--repeats N] [--quick] [--no-plot]`:
+// the accuracy–cost study (issue 3 item 5; solver/work_precision.hpp). Writes DIR/work_precision.csv
+// and, when Debian's python3 with matplotlib is there, DIR/work_precision.png via
+// scripts/plot_work_precision.py (docs/work-precision.md).
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <string>
+#include <vector>
+
+#include "tribomc/cli/command.hpp"
+#include "tribomc/io/scene.hpp"
+#include "tribomc/model/errors.hpp"
+#include "tribomc/solver/work_precision.hpp"
+
+namespace {
+
+using namespace tribomc;
+namespace fs = std::filesystem;
+
+struct WpArgs {
+    std::string scene;
+    std::vector<std::string> sets;
+    std::string out = "work-precision";
+    int repeats = 3;
+    bool quick = false;
+    bool no_plot = false;
+    std::string plot_script;
+    std::vector<std::string> methods;
+};
+
+// The plotting script: --plot-script, else scripts/ next to the working directory or above the binary.
+std::string find_script(const WpArgs& a, const char* argv0) {
+    if (!a.plot_script.empty()) return a.plot_script;
+    std::vector<fs::path> cands = {fs::path("scripts/plot_work_precision.py")};
+    std::error_code ec;
+    fs::path exe = fs::read_symlink("/proc/self/exe", ec);
+    if (ec && argv0) exe = fs::path(argv0);
+    for (fs::path d = exe.parent_path(); !d.empty() && d != d.root_path(); d = d.parent_path())
+        cands.push_back(d / "scripts/plot_work_precision.py");
+    for (const auto& c : cands)
+        if (fs::exists(c, ec)) return c.string();
+    return "";
+}
+
+std::string shell_quote(const std::string& s) {
+    std::string r = "'";
+    for (char ch : s) r += ch == '\'' ? std::string("'\\''") : std::string(1, ch);
+    return r + "'";
+}
+
+void run_wp(const WpArgs& a) {
+    const io::Scene sc = io::load_scene(a.scene, a.sets);
+    if (!sc.problem.effects.heat)
+        throw ConfigError("effects.heat", "false", "true (the study sweeps the heat methods; set model.gamma1 > 0)");
+    if (a.repeats < 1 || a.repeats > 100) throw ConfigError("--repeats", std::to_string(a.repeats), "1 <= repeats <= 100");
+    solver::StudyOptions o;
+    o.sweeps = solver::default_sweeps(a.quick);
+    if (!a.methods.empty()) {
+        std::vector<solver::Sweep> keep;
+        for (const auto& m : a.methods) {
+            bool found = false;
+            for (const auto& s : o.sweeps)
+                if (s.method == m) {
+                    keep.push_back(s);
+                    found = true;
+                }
+            if (!found)
+                throw ConfigError("--method", m, "rk, modal-none, modal-quasistatic, modal-memory, pde, direct");
+        }
+        o.sweeps = keep;
+    }
+    o.repeats = a.repeats;
+    o.progress = [](const std::string& s) {
+        std::fprintf(stderr, "work-precision: %s\n", s.c_str());
+        std::fflush(stderr);
+    };
+    const solver::Study st = solver::run_study(sc.problem, o);
+    fs::create_directories(a.out);
+    const fs::path csv = fs::path(a.out) / "work_precision.csv";
+    {
+        std::ofstream f(csv);
+        if (!f) throw std::runtime_error("cannot write " + csv.string());
+        solver::write_csv(st, f);
+    }
+    std::printf("wrote %s\n", csv.string().c_str());
+    if (!a.no_plot) {
+        const std::string script = find_script(a, nullptr);
+        const fs::path png = fs::path(a.out) / "work_precision.png";
+        if (script.empty() || !fs::exists("/usr/bin/python3")) {
+            std::printf("no plot: run /usr/bin/python3 scripts/plot_work_precision.py %s %s\n", csv.string().c_str(),
+                        png.string().c_str());
+        } else {
+            const std::string cmd = "/usr/bin/python3 " + shell_quote(script) + " " + shell_quote(csv.string()) + " " +
+                                    shell_quote(png.string());
+            if (std::system(cmd.c_str()) == 0) std::printf("wrote %s\n", png.string().c_str());
+            else std::printf("plot failed: %s\n", cmd.c_str());
+        }
+    }
+    std::fflush(stdout);
+    if (!st.reference.ok()) {
+        std::fprintf(stderr, "work-precision: the reference run failed: %s\n", st.reference.reason.c_str());
+        cli::set_exit_code(cli::kOther);
+        return;
+    }
+    cli::set_exit_code(cli::kOk);
+}
+
+const cli::Registrar reg(50, [](CLI::App& app) {
+    static WpArgs args;
+    CLI::App* cmd = app.add_subcommand("work-precision", "Accuracy-cost study of the heat methods (CSV and PNG)");
+    cmd->add_option("scene", args.scene, "scene file (the Figure 3 scene: ensembles/paper-fig3.toml)")->required();
+    cmd->add_option("--set", args.sets, "override a scene key: solver.horizon=40 (repeatable)");
+    cmd->add_option("--out", args.out, "output directory (default: work-precision)");
+    cmd->add_option("--repeats", args.repeats, "runs per setting; the wall time is their median (default 3)");
+    cmd->add_option("--method", args.methods,
+                    "sweep only these methods: rk, modal-none, modal-quasistatic, modal-memory, pde, direct");
+    cmd->add_flag("--quick", args.quick, "three settings per method (a smoke run)");
+    cmd->add_flag("--no-plot", args.no_plot, "write the CSV only");
+    cmd->add_option("--plot-script", args.plot_script, "path of scripts/plot_work_precision.py");
+    cmd->callback([] { run_wp(args); });
+});
+
+}  // namespace
