@@ -4,6 +4,7 @@
 #include <limits>
 
 #include "tribomc/model/params.hpp"
+#include "tribomc/model/physical.hpp"
 
 namespace tribomc::model {
 
@@ -34,6 +35,7 @@ ParamRange param_range(const std::string& name) {
     if (name == "Bi") return make(0.0, true, kInf, true, "Bi > 0");
     if (name == "omega_t") return make(0.0, true, kInf, true, "omega_t > 0");
     if (name == "x0") return make(-1.0, false, 1.0, false, "-1 <= x0 <= 1 (the stops are at +-1)");
+    if (is_physical_name(name)) return physical_range(name);  // [uncertain.<physical key>] (issue 7)
     ParamRange r;
     r.allowed = "a finite number";
     r.known = is_scalar_param(name);  // v0, a, b: any finite value
