@@ -4,6 +4,7 @@
 #include "tribomc/model/errors.hpp"
 #include "tribomc/model/friction.hpp"
 #include "tribomc/model/physical.hpp"
+#include "tribomc/model/ranges.hpp"
 
 #include <catch2/catch.hpp>
 
@@ -469,6 +470,12 @@ TEST_CASE("Names: get/set by key, unknown keys, sources of each model parameter"
     CHECK(physical_range("nu1").allowed == "0 <= nu1 < 0.5");
     CHECK_FALSE(in_range(physical_range("nu1"), 0.5));
     CHECK_FALSE(physical_range("k").known);
+    // model::param_range (used by uq::check_support for [uncertain.NAME]) knows the physical keys.
+    CHECK(param_range("nu1").known);
+    CHECK(param_range("nu1").hi == 0.5);
+    CHECK(param_range("nu1").hi_open);
+    CHECK(param_range("K_w").lo == 0.0);
+    CHECK_FALSE(param_range("K_w").lo_open);
     const std::string d = describe_physical(bronze_bush());
     CHECK_THAT(d, Contains("Omega      = 40"));
     CHECK_THAT(d, Contains("rad/s"));
