@@ -65,7 +65,7 @@ const std::vector<PhysicalKey>& key_table() {
          &Physical::eta, make(0.0, false, 1.0, false, "0 <= eta <= 1")},
         {"K_w", "1/Pa", "K^w", "wear", "Archard wear constant: wear depth rate = K_w*|Vr|*P (eq. 12; m^2/N)",
          &Physical::K_w, nonneg("K_w")},
-        {"phi2_0", "rad", "φ₂(0)", "initial", "initial bush angle phi2(0), |phi2_0| <= Delta_phi (eq. 4)",
+        {"phi2_0", "rad", "φ₂(0)", "initial", "initial bush angle phi2(0), -Delta_phi <= phi2_0 <= Delta_phi (eq. 4)",
          &Physical::phi2_0, finite()},
         {"omega2_0", "rad/s", "φ̇₂(0)", "initial", "initial bush angular velocity (eq. 4)", &Physical::omega2_0,
          finite()},
