@@ -436,16 +436,18 @@ def main():
 
     def one(N, rtol):
         t0 = time.perf_counter()
+        c0 = time.process_time()
         try:
             s, ev, M = simulate(P, N, rtol, rtol * 1e-2, T, grid, a.method)
             ok, why = True, ""
         except RuntimeError as e:
             return dict(points=N, rtol=rtol, ok=False, reason=str(e))
         wall = time.perf_counter() - t0
+        cpu = time.process_time() - c0
         return dict(points=N, rtol=rtol, atol=rtol * 1e-2, method=a.method,
                     err_p=norm(s["p"], ref["series"]["p"]), err_theta=norm(s["theta"], ref["series"]["theta"]),
                     err_wear=norm(s["wear"], ref["series"]["wear"]) if P.kw else 0.0,
-                    err_events=event_err(ev, ref["events"]), wall_s=wall, nfev=M.nfev, njev=M.njev, nlu=M.nlu,
+                    err_events=event_err(ev, ref["events"]), wall_s=wall, cpu_s=cpu, nfev=M.nfev, njev=M.njev, nlu=M.nlu,
                     ok=ok, reason=why)
 
     if a.scan:
@@ -455,7 +457,7 @@ def main():
                 r = one(N, rtol)
                 rows.append(r)
                 print("scan", {k: (f"{v:.3e}" if isinstance(v, float) else v) for k, v in r.items()}, flush=True)
-        keys = ["points", "rtol", "atol", "method", "err_p", "err_theta", "err_wear", "err_events", "wall_s", "nfev",
+        keys = ["points", "rtol", "atol", "method", "err_p", "err_theta", "err_wear", "err_events", "wall_s", "cpu_s", "nfev",
                 "njev", "nlu", "ok", "reason"]
         with open(a.scan_out, "w", newline="") as fh:
             w = csv.DictWriter(fh, fieldnames=keys)

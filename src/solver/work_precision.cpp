@@ -1,6 +1,8 @@
 // The accuracy–cost study (work_precision.hpp).
 #include "tribomc/solver/work_precision.hpp"
 
+#include <time.h>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -104,16 +106,29 @@ namespace {
 
 StudyRow measure(const Problem& pr, const SampleResult* ref, int repeats, SampleResult* keep) {
     StudyRow row;
-    std::vector<double> walls;
+    std::vector<double> walls, cpus;
     SampleResult last;
+    auto cpu_now = [] {
+        timespec ts{};
+        clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+        return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+    };
     for (int i = 0; i < std::max(1, repeats); ++i) {
+        const double c0 = cpu_now();
         last = solve(pr);
+        cpus.push_back(cpu_now() - c0);
         walls.push_back(last.work.wall_seconds);
         if (!last.ok()) break;  // a failing setting is not timed further
     }
+    auto median = [](std::vector<double> v) {
+        std::sort(v.begin(), v.end());
+        const std::size_t n = v.size();
+        return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+    };
     std::sort(walls.begin(), walls.end());
     const std::size_t n = walls.size();
-    row.wall_median = n % 2 ? walls[n / 2] : 0.5 * (walls[n / 2 - 1] + walls[n / 2]);
+    row.wall_median = median(walls);
+    row.cpu_median = median(cpus);
     row.wall_min = walls.front();
     row.repeats = static_cast<int>(n);
     row.work = last.work;
@@ -180,7 +195,7 @@ Study run_study(const Problem& base_in, const StudyOptions& o) {
 }
 
 const char* csv_header() {
-    return "method,knob,value,err_p,err_theta,err_wear,err_events,events_unmatched,wall_median_s,wall_min_s,repeats,"
+    return "method,knob,value,err_p,err_theta,err_wear,err_events,events_unmatched,wall_median_s,wall_min_s,cpu_median_s,repeats,"
            "steps,rejected_steps,events,rhs_evals,modes,status,reason";
 }
 
@@ -197,7 +212,7 @@ void write_csv(const Study& s, std::ostream& out) {
         std::replace(reason.begin(), reason.end(), '\n', ' ');
         out << r.method << ',' << r.knob << ',' << (std::isnan(r.value) ? std::string("") : fmt_g(r.value)) << ','
             << num(r.err.p) << ',' << num(r.err.theta) << ',' << num(r.err.wear) << ',' << num(r.err.events) << ','
-            << r.err.unmatched << ',' << num(r.wall_median) << ',' << num(r.wall_min) << ',' << r.repeats << ','
+            << r.err.unmatched << ',' << num(r.wall_median) << ',' << num(r.wall_min) << ',' << num(r.cpu_median) << ',' << r.repeats << ','
             << r.work.steps << ',' << r.work.rejected_steps << ',' << r.work.events << ',' << r.work.rhs_evals << ','
             << r.work.modes << ',' << (r.ok ? "ok" : "failed") << ',' << reason << '\n';
     }

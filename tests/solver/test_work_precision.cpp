@@ -80,6 +80,7 @@ TEST_CASE("work-precision: a tiny sweep writes the CSV columns and the error fal
         CHECK(tight.ok);
         CHECK(tight.err.headline() < loose.err.headline() / 5.0);
         CHECK(tight.wall_median > 0.0);
+        CHECK(tight.cpu_median > 0.0);
         CHECK(tight.work.steps > 0);
     }
     std::ostringstream csv;
@@ -88,7 +89,8 @@ TEST_CASE("work-precision: a tiny sweep writes the CSV columns and the error fal
     REQUIRE(lines.size() >= st.rows.size() + 1);
     const auto head = split(lines[0], ',');
     CHECK(lines[0] == csv_header());
-    CHECK(head.size() == 18);
+    CHECK(head.size() == 19);
+    CHECK(head[10] == "cpu_median_s");
     CHECK(head[3] == "err_p");
     CHECK(head[4] == "err_theta");
     CHECK(head[8] == "wall_median_s");

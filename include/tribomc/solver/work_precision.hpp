@@ -67,6 +67,8 @@ struct StudyRow {
     double value = std::numeric_limits<double>::quiet_NaN();
     ErrorNorm err;
     double wall_median = 0.0, wall_min = 0.0;
+    /// Median CPU time of the solving thread (robust when other processes share the cores).
+    double cpu_median = 0.0;
     int repeats = 0;
     Work work;  // of the last run
     bool ok = true;
@@ -85,7 +87,8 @@ struct Study {
 Study run_study(const Problem& base, const StudyOptions& o);
 
 /// The CSV (header + one line per row): method,knob,value,err_p,err_theta,err_wear,err_events,
-/// events_unmatched,wall_median_s,wall_min_s,repeats,steps,rejected_steps,events,rhs_evals,modes,status,reason.
+/// events_unmatched,wall_median_s,wall_min_s,cpu_median_s,repeats,steps,rejected_steps,events,rhs_evals,modes,
+/// status,reason.
 void write_csv(const Study& s, std::ostream& out);
 /// The CSV header line (without newline), for tests and readers.
 const char* csv_header();
