@@ -6,6 +6,22 @@
 
 namespace tribomc {
 
+// what() must stay one line whatever the user typed (a --set value or a key may contain a
+// newline or other control bytes): those are shown escaped, as \n, \r, \t or \xNN.
+static std::string one_line(std::string s) {
+    std::string out;
+    out.reserve(s.size());
+    for (const char c : s) {
+        const auto u = static_cast<unsigned char>(c);
+        if (u >= 0x20 && u != 0x7f) out += c;
+        else if (c == '\n') out += "\\n";
+        else if (c == '\r') out += "\\r";
+        else if (c == '\t') out += "\\t";
+        else out += fmt::format("\\x{:02x}", u);
+    }
+    return out;
+}
+
 static std::string make_message(const std::string& key, const std::string& value, const std::string& allowed,
                                 const std::string& detail) {
     std::string m = key.empty() ? std::string() : key;
@@ -16,8 +32,8 @@ static std::string make_message(const std::string& key, const std::string& value
 }
 
 ConfigError::ConfigError(std::string key, std::string value, std::string allowed, std::string detail)
-    : std::runtime_error(make_message(key, value, allowed, detail)),
-      key_(std::move(key)), value_(std::move(value)), allowed_(std::move(allowed)) {}
+    : std::runtime_error(make_message(one_line(key), one_line(value), one_line(allowed), one_line(detail))),
+      key_(one_line(std::move(key))), value_(one_line(std::move(value))), allowed_(one_line(std::move(allowed))) {}
 
 std::string format_number(double x) {
     if (std::isnan(x)) return "nan";
