@@ -20,6 +20,7 @@
 #include "tribomc/io/json.hpp"
 #include "tribomc/model/errors.hpp"
 #include "tribomc/model/test_models.hpp"
+#include "tribomc/uq/design.hpp"
 #include "tribomc/uq/distributions.hpp"
 
 namespace tribomc::io {
@@ -292,19 +293,29 @@ void check_design(Scene& s, const toml::table& root) {
                               fmt::format("the scene has {} uncertain inputs", dim));
     };
     switch (d.kind) {
-        case uq::DesignKind::Saltelli: need_inputs(1, 20); break;  // 2d Sobol dimensions, GSL has 40
+        case uq::DesignKind::Saltelli:
+            if (d.base == uq::DesignKind::Sobol) need_inputs(1, 20);  // 2d Sobol' dimensions, GSL has 40
+            else need_inputs(1, 100000);
+            break;
         case uq::DesignKind::Sobol: need_inputs(0, 40); break;
-        case uq::DesignKind::Morris: need_inputs(1, 1000); break;
-        case uq::DesignKind::Grid: need_inputs(1, 2); break;
+        case uq::DesignKind::Morris: need_inputs(1, 100000); break;
+        case uq::DesignKind::Grid: need_inputs(1, 100000); break;
         default: break;
     }
     if (d.kind == uq::DesignKind::Grid) {
-        if (d.points.empty()) d.points.assign(static_cast<std::size_t>(dim), 10);
-        else if (d.points.size() == 1) d.points.assign(static_cast<std::size_t>(dim), d.points.front());
-        else if (static_cast<long long>(d.points.size()) != dim)
-            throw ConfigError("design.points", value_text(*root.at_path("design.points").node()),
-                              fmt::format("one value, or one per uncertain input ({})", dim),
-                              fmt::format("{} values for {} inputs", d.points.size(), dim));
+        // Sweep design.inputs, or the first inputs, one per points entry (uq/design.hpp).
+        if (d.points.empty()) d.points.assign(d.inputs.empty() ? std::min<std::size_t>(2, s.uncertain.size()) : d.inputs.size(), 10);
+        if (d.inputs.empty()) {
+            if (d.points.size() > s.uncertain.size())
+                throw ConfigError("design.points", value_text(*root.at_path("design.points").node()),
+                                  fmt::format("at most one entry per uncertain input ({})", dim),
+                                  fmt::format("{} entries", d.points.size()));
+            for (std::size_t i = 0; i < d.points.size(); ++i) d.inputs.push_back(s.uncertain[i].name);
+        }
+        if (d.inputs.size() != d.points.size())
+            throw ConfigError("design.inputs", value_text(*root.at_path("design.inputs").node()),
+                              fmt::format("as many inputs as design.points entries ({})", d.points.size()),
+                              fmt::format("{} inputs", d.inputs.size()));
     }
     if (d.replicates > 1 && !(d.kind == uq::DesignKind::Sobol || d.kind == uq::DesignKind::Saltelli ||
                               d.kind == uq::DesignKind::LHS))
@@ -325,6 +336,16 @@ void check_design(Scene& s, const toml::table& root) {
     if (s.correlation && !takes_correlation(d.kind))
         throw ConfigError("correlation", "[correlation]", "design.kind = \"mc\", \"lhs\" or \"sobol\" with a [correlation]",
                           "a rank correlation is not possible with design.kind = " + kind);
+    // The uq room's Design checks what only it knows (Sobol' sizes are powers of two, Morris
+    // levels are even, correlation blocks are large enough, ...), so `check` rejects whatever
+    // `run` would. Its set-up reads Sobol' direction numbers for all N points (seconds at
+    // N = 2^24); a power of two above 2^16 is probed with 2^16, which passes or fails the same
+    // checks (the 2^30 Sobol' limit is above samples' range).
+    {
+        uq::DesignSpec probe = d;
+        if (probe.samples > 65536 && (probe.samples & (probe.samples - 1)) == 0) probe.samples = 65536;
+        const uq::Design check(probe, s.uncertain, s.correlation ? &*s.correlation : nullptr);
+    }
 
     auto& t = s.target;
     if (t.enabled) {
@@ -601,8 +622,7 @@ long long planned_runs(const Scene& s) {
         case uq::DesignKind::Morris: runs = static_cast<long double>(d.trajectories) * (dim + 1); break;
         case uq::DesignKind::Grid: {
             runs = 1;
-            for (std::size_t i = 0; i < s.uncertain.size(); ++i)
-                runs *= d.points.empty() ? 10 : d.points[std::min(i, d.points.size() - 1)];
+            for (int p : d.points) runs *= p;
             break;
         }
     }

@@ -578,7 +578,9 @@ const std::vector<Key<uq::CorrelationSpec>>& correlation_keys() {
             for (const auto& r : c.rank) rows.push_back(real_array(r));
             out.insert_or_assign("rank", std::move(rows));
         };
-        return std::vector<Key<C>>{inputs, rank};
+        Key<C> block = int_key<C>("block", [](C& c) -> long& { return c.block; }, 16, 1'000'000'000,
+                                  "rows per Iman-Conover block (each block is rearranged on its own; >= 4 x the inputs)");
+        return std::vector<Key<C>>{inputs, rank, block};
     }();
     return keys;
 }
@@ -596,20 +598,20 @@ const std::vector<Key<uq::DesignSpec>>& design_keys() {
              {"saltelli", DesignKind::Saltelli}, {"morris", DesignKind::Morris}, {"grid", DesignKind::Grid}},
             "sampling design: Monte Carlo, Latin hypercube, scrambled Sobol, Saltelli (Sobol indices), Morris, grid"));
         v.push_back(int_key<D>("samples", [](D& d) -> long& { return d.samples; }, 1, 1'000'000'000,
-                               "base sample count N (saltelli: N(d+2) runs; ignored by morris and grid)"));
+                               "base sample count N (a power of two for sobol and saltelli; saltelli: N(d+2) runs; ignored by morris and grid)"));
         v.push_back(int_key<D>("seed", [](D& d) -> std::uint64_t& { return d.seed; }, 0, kMaxLong,
                                "seed of the counter-based random streams (results depend only on seed, design, index)"));
         v.push_back(int_key<D>("replicates", [](D& d) -> int& { return d.replicates; }, 1, 1000,
                                "independent randomisations (sobol, saltelli, lhs), for confidence intervals"));
-        v.push_back(int_key<D>("levels", [](D& d) -> int& { return d.levels; }, 2, 1000, "morris: grid levels p"));
+        v.push_back(int_key<D>("levels", [](D& d) -> int& { return d.levels; }, 2, 1000, "morris: grid levels p (even)"));
         v.push_back(int_key<D>("trajectories", [](D& d) -> int& { return d.trajectories; }, 2, 1'000'000,
                                "morris: trajectories r (r(d+1) runs)"));
         Key<D> points;
         points.name = "points";
         points.type = "integer or array of integers";
-        points.allowed = "2 <= points <= 10^6, one value for every input or one per input";
-        points.doc = "grid: points per input (quantiles of each input's distribution)";
-        points.default_text = "10 per input";
+        points.allowed = "one or two entries, each 2 <= points <= 10^6";
+        points.doc = "grid: points per swept input (bounded inputs: evenly from lower to upper; others: quantiles)";
+        points.default_text = "10 for each of the first two uncertain inputs (or of inputs)";
         points.read = [](D& d, const toml::node& n, const std::string& path, const Scene&) {
             d.points = read_int_list(n, path, 2, 1'000'000, 2, "2 <= points <= 10^6 (one or two entries)");
         };
@@ -617,6 +619,22 @@ const std::vector<Key<uq::DesignSpec>>& design_keys() {
             if (!d.points.empty()) out.insert_or_assign("points", int_array(d.points));
         };
         v.push_back(std::move(points));
+        Key<D> inputs;
+        inputs.name = "inputs";
+        inputs.type = "array of strings";
+        inputs.allowed = "one or two distinct uncertain inputs, as many as points entries";
+        inputs.doc = "grid: the inputs swept (the first varies slowest); the other uncertain inputs stay at their medians";
+        inputs.default_text = "the first uncertain inputs, one per points entry";
+        inputs.read = [](D& d, const toml::node& n, const std::string& path, const Scene& s) {
+            d.inputs = read_names(n, path, s.input_names(), 1, 2);
+        };
+        inputs.write = [](const D& d, toml::table& out) {
+            if (!d.inputs.empty()) out.insert_or_assign("inputs", string_array(d.inputs));
+        };
+        v.push_back(std::move(inputs));
+        v.push_back(choice_key<D, DesignKind>("base", [](D& d) -> DesignKind& { return d.base; },
+                                              {{"sobol", DesignKind::Sobol}, {"mc", DesignKind::MC}},
+                                              "saltelli: the 2d-dimensional base sample, scrambled Sobol (2d <= 40) or Monte Carlo"));
         return v;
     }();
     return keys;

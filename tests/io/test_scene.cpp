@@ -261,6 +261,7 @@ TEST_CASE("Design defaults: grid points, target budget, regime and correlation",
     {
         const Scene s = parse(two + "[design]\nkind = \"grid\"\n");
         CHECK(s.design.points == std::vector<int>{10, 10});
+        CHECK(s.design.inputs == std::vector<std::string>{"eps", "k"});
         CHECK(io::planned_runs(s) == 100);
     }
     {
@@ -268,8 +269,19 @@ TEST_CASE("Design defaults: grid points, target budget, regime and correlation",
         CHECK(io::planned_runs(s) == 35);
     }
     {
-        const Scene s = parse(two + "[design]\nkind = \"saltelli\"\nsamples = 100\nreplicates = 2\n");
-        CHECK(io::planned_runs(s) == 100 * 4 * 2);
+        const Scene s = parse(two + "[design]\nkind = \"saltelli\"\nsamples = 128\nreplicates = 2\n");
+        CHECK(io::planned_runs(s) == 128 * 4 * 2);
+    }
+    {
+        // A grid sweeps one or two inputs (the others stay at their medians).
+        const Scene s = parse(two + "[uncertain.x0]\ndistribution = \"uniform\"\nlower = -1\nupper = 0\n"
+                                    "[design]\nkind = \"grid\"\npoints = 4\n");
+        CHECK(s.design.points == std::vector<int>{4});
+        CHECK(s.design.inputs == std::vector<std::string>{"eps"});
+        CHECK(io::planned_runs(s) == 4);
+        const Scene t = parse(two + "[design]\nkind = \"grid\"\ninputs = [\"k\"]\n");
+        CHECK(t.design.points == std::vector<int>{10});
+        CHECK(io::planned_runs(t) == 10);
     }
     {
         const Scene s = parse(two + "[design]\nkind = \"morris\"\ntrajectories = 12\n");

@@ -75,7 +75,7 @@ std::string effective_toml(const Scene& s, bool comments = true);
 /// Scalar outputs a scene's model produces: solver::scalar_names(), or {"y"} for test models.
 std::vector<std::string> output_names(model::ModelKind kind);
 /// Number of solver runs the design asks for: N·R (mc, lhs, sobol), N·(d+2)·R (saltelli),
-/// trajectories·(d+1) (morris), the product of points (grid).
+/// trajectories·(d+1) (morris), the product of points (grid) — uq::Design::size().
 long long planned_runs(const Scene& s);
 
 // ---- JSON views (shared by `check --json` and `solve --json`) --------------------------------
