@@ -4,7 +4,7 @@ include(Catch)
 # One Catch2 executable per room, from tests/<room>/*.cpp; each TEST_CASE becomes a CTest test.
 # A room may add its own tests (MPI launches, scripts) in tests/<room>/CMakeLists.txt.
 set(TRIBOMC_TEST_ENV "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMPI_MCA_rmaps_base_oversubscribe=1")
-foreach(room model solver uq io ensemble cli)
+foreach(room model solver uq io ensemble cli hardening)
   file(GLOB _tsrc CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${room}/*.cpp)
   if(_tsrc)
     add_executable(test_${room} ${_tsrc})

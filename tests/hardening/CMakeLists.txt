@@ -1,0 +1,37 @@
+# Hardening tests (issue 6; docs/hardening.md): fuzz-corpus replay, bad input at the command line,
+# faults (full disk, vanished output folder), numerical guards on /summary and /sensitivity.
+# Everything here runs the real binaries; MPI runs use `mpirun -q -n 2` via TRIBOMC_TEST_ENV.
+
+# The libFuzzer target's entry point, built with the project's compiler and fed every file of
+# fuzz/corpus (scripts/fuzz.sh grows and minimises that corpus with clang + libFuzzer).
+add_executable(fuzz_scene_replay ${CMAKE_SOURCE_DIR}/fuzz/scene_fuzz.cpp ${CMAKE_SOURCE_DIR}/fuzz/replay_main.cpp)
+target_link_libraries(fuzz_scene_replay PRIVATE tribomc_io)
+add_test(NAME "hardening: the saved fuzz corpus replays through parse_scene with every property holding"
+         COMMAND fuzz_scene_replay ${CMAKE_SOURCE_DIR}/fuzz/corpus ${CMAKE_CURRENT_SOURCE_DIR}/regressions)
+
+set(_py /usr/bin/python3)
+foreach(group check solve run estimate summary)
+  add_test(NAME "hardening: bad input to tribomc ${group} exits 2 with one line naming key, value and allowed"
+           COMMAND ${_py} ${CMAKE_CURRENT_SOURCE_DIR}/cli_bad_input.py $<TARGET_FILE:tribomc>
+                   ${CMAKE_CURRENT_BINARY_DIR}/bad_${group} ${group})
+  set_tests_properties("hardening: bad input to tribomc ${group} exits 2 with one line naming key, value and allowed"
+                       PROPERTIES ENVIRONMENT "${TRIBOMC_TEST_ENV}" TIMEOUT 300 LABELS "hardening;cli")
+endforeach()
+
+# Numerical guards: no NaN or inf under /summary or /sensitivity of an ensemble with failed
+# samples and NaN periods; statistics skip them.
+add_test(NAME "hardening: no NaN or inf reaches /summary or /sensitivity when samples fail or give NaN"
+         COMMAND ${_py} ${CMAKE_CURRENT_SOURCE_DIR}/nan_guards.py $<TARGET_FILE:tribomc>
+                 ${CMAKE_CURRENT_SOURCE_DIR}/scenes/nan.toml ${CMAKE_CURRENT_BINARY_DIR}/nan_guards)
+set_tests_properties("hardening: no NaN or inf reaches /summary or /sensitivity when samples fail or give NaN"
+                     PROPERTIES ENVIRONMENT "${TRIBOMC_TEST_ENV}" TIMEOUT 300 LABELS "hardening;mpi")
+
+# Faults during a 2-rank run: a full disk (ulimit -f, SIGXFSZ ignored) while the file is created
+# and during the final phase, and the output folder removed mid-run.
+foreach(mode disk-create disk-finish vanished)
+  add_test(NAME "hardening: fault ${mode} ends a 2-rank run with a clear message and a non-zero exit"
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/faults.sh $<TARGET_FILE:tribomc>
+                   ${CMAKE_CURRENT_SOURCE_DIR}/scenes/disk.toml ${CMAKE_CURRENT_BINARY_DIR}/fault_${mode} ${mode})
+  set_tests_properties("hardening: fault ${mode} ends a 2-rank run with a clear message and a non-zero exit"
+                       PROPERTIES ENVIRONMENT "${TRIBOMC_TEST_ENV}" TIMEOUT 300 LABELS "hardening;mpi")
+endforeach()

@@ -1,0 +1,299 @@
+#!/usr/bin/python3
+"""Bad input at the command line, whole-program (issue 6 item 1; docs/hardening.md).
+
+Every case runs the built `tribomc` binary (`run` under `mpirun -q -n 2`) on a bad scene, a bad
+--set value, a bad option or a bad output path, and asserts what the issue asks of every one:
+
+  * exit status 2;
+  * exactly one line on stderr, "error: KEY = VALUE: what is wrong (allowed: ...)", containing
+    the case's key and value fragments and an "(allowed: ...)" part;
+  * no output file left behind (nor FILE.tmp), or an existing file byte-for-byte untouched
+    (SHA-256 before and after).
+
+tests/io/test_scene_errors.cpp covers the parser's messages case by case (in-process); these
+cases are about the program: the subcommands, the files, MPI, exit codes.
+
+A case marked `xfail` documents a known gap (with the file to fix): it must still fail, and
+is reported as XFAIL; when it starts to pass it is reported as XPASS so the mark can go.
+
+usage: cli_bad_input.py TRIBOMC WORKDIR [GROUP...]   (groups: check solve run estimate summary)
+"""
+import hashlib
+import os
+import shutil
+import subprocess
+import sys
+
+ISHIGAMI = """[model]
+kind = "ishigami"
+[uncertain.x1]
+distribution = "uniform"
+lower = -3.14159
+upper = 3.14159
+[uncertain.x2]
+distribution = "uniform"
+lower = -3.14159
+upper = 3.14159
+[uncertain.x3]
+distribution = "uniform"
+lower = -3.14159
+upper = 3.14159
+[design]
+kind = "sobol"
+samples = 32
+"""
+BUSH = """[model]
+k = 0.987
+eps = 0.01
+[solver]
+horizon = 20.0
+"""
+UNIFORM_K = '[uncertain.k]\ndistribution = "uniform"\nlower = 0.9\nupper = 1.0\n'
+
+# Files made in WORKDIR before the cases run: name -> bytes (str is UTF-8 text).
+FILES = {
+    "ishigami.toml": ISHIGAMI,
+    "bush.toml": BUSH,
+    "other.toml": ISHIGAMI.replace("samples = 32", "samples = 16"),
+    "not-toml.toml": "[model\nk = 0.9\n",
+    "empty.toml": "",
+    "comments.toml": "# only a comment\n",
+    "binary.toml": bytes(range(256)) * 4,
+    "unknown-key.toml": "[solver]\nhorizn = 50\n",
+    "unknown-section.toml": "[desing]\nsamples = 64\n",
+    "wrong-type.toml": '[design]\nsamples = "many"\n',
+    "nan.toml": "[model]\nomega1 = nan\n",
+    "inf.toml": "[model]\nBi = inf\n",
+    "huge.toml": "[solver]\nhorizon = 1e300\n",
+    "range.toml": "[model]\nk = 1.5\n",
+    "effects.toml": "[effects]\nheat = false\n"
+                    '[uncertain.gamma1]\ndistribution = "uniform"\nlower = 0.0\nupper = 0.1\n',
+    "lognormal.toml": '[uncertain.k]\ndistribution = "lognormal"\nmu = -0.01\nsigma = 0.0\n',
+    "truncnormal.toml": '[uncertain.eps]\ndistribution = "truncnormal"\nmean = 0.01\nstd = 0.01\n'
+                        "lower = 0.02\nupper = 0.01\n",
+    "beta.toml": '[uncertain.k]\ndistribution = "beta"\nalpha = 0.0\nbeta = 2.0\nlower = 0.9\nupper = 1.0\n',
+    "triangular.toml": '[uncertain.k]\ndistribution = "triangular"\nlower = 0.9\nmode = 1.2\nupper = 1.0\n',
+    "support.toml": '[uncertain.k]\ndistribution = "uniform"\nlower = 0.9\nupper = 1.2\n',
+    "grid3.toml": ISHIGAMI.replace('kind = "sobol"', 'kind = "grid"'),
+    "saltelli0.toml": BUSH + '[design]\nkind = "saltelli"\nsamples = 64\n',
+    "corr-morris.toml": BUSH + UNIFORM_K + '[uncertain.eps]\ndistribution = "uniform"\nlower = 0.005\nupper = 0.02\n'
+                        '[correlation]\nrank = [[1.0, 0.3], [0.3, 1.0]]\n[design]\nkind = "morris"\n',
+    "existing.h5": b"precious bytes, not to be touched\n",
+    "a-file": "a plain file, used as if it were a folder\n",
+    "emptydir/": None,
+}
+
+# Commands: "T" is the tribomc binary, "RUN" is `mpirun -q -n 2 T run`. Paths are relative to
+# WORKDIR. Fields: group, name, args, key/value fragments the one line must contain, and
+# `absent` (files that must not exist afterwards) / `same` (files that must be unchanged).
+CASES = [
+    # ---- check: scene files -------------------------------------------------------------------
+    ("check", "not TOML", ["T", "check", "not-toml.toml"], ["not-toml.toml:1:7", "not valid TOML"]),
+    ("check", "empty file", ["T", "check", "empty.toml"], ["empty.toml", "empty scene"]),
+    ("check", "comment-only file", ["T", "check", "comments.toml"], ["comments.toml", "empty scene"]),
+    ("check", "binary file", ["T", "check", "binary.toml"], ["binary.toml", "binary data"]),
+    ("check", "missing scene file", ["T", "check", "no-such.toml"], ["no-such.toml", "cannot open"]),
+    ("check", "a directory as the scene", ["T", "check", "emptydir"], ["emptydir", "is a directory"]),
+    ("check", "unknown key, nearest suggested", ["T", "check", "unknown-key.toml"],
+     ["solver.horizn = 50", "did you mean solver.horizon?"]),
+    ("check", "unknown section, nearest suggested", ["T", "check", "unknown-section.toml"],
+     ["desing", "did you mean design?"]),
+    ("check", "wrong type", ["T", "check", "wrong-type.toml"], ['design.samples = "many"', "wrong type"]),
+    ("check", "NaN parameter", ["T", "check", "nan.toml"], ["model.omega1 = nan", "omega1 > 0"]),
+    ("check", "inf parameter", ["T", "check", "inf.toml"], ["model.Bi = inf", "Bi > 0"]),
+    ("check", "huge horizon", ["T", "check", "huge.toml"], ["solver.horizon = 1e+300", "horizon <= 1000000000"]),
+    ("check", "k out of range", ["T", "check", "range.toml"], ["model.k = 1.5", "0 <= k <= 1"]),
+    ("check", "contradictory effects", ["T", "check", "effects.toml"],
+     ["effects.heat = false", "contradicts [uncertain.gamma1]"]),
+    ("check", "lognormal sigma <= 0", ["T", "check", "lognormal.toml"], ["uncertain.k.sigma = 0", "sigma > 0"]),
+    ("check", "truncnormal bounds inverted", ["T", "check", "truncnormal.toml"],
+     ["uncertain.eps.upper = 0.01", "upper > lower = 0.02"]),
+    ("check", "beta shape <= 0", ["T", "check", "beta.toml"], ["uncertain.k.alpha = 0", "alpha > 0"]),
+    ("check", "triangular mode outside", ["T", "check", "triangular.toml"],
+     ["uncertain.k.mode = 1.2", "0.9 <= mode <= 1"]),
+    ("check", "support leaves the parameter range", ["T", "check", "support.toml"], ["uncertain.k.upper = 1.2", "k <= 1"]),
+    ("check", "grid design with 3 inputs", ["T", "check", "grid3.toml"], ['design.kind = "grid"', "1 to 2"]),
+    ("check", "saltelli design without inputs", ["T", "check", "saltelli0.toml"], ['design.kind = "saltelli"', "0 uncertain"]),
+    ("check", "correlation with a morris design", ["T", "check", "corr-morris.toml"], ["correlation", "morris"]),
+    ("check", "sobol samples not a power of two", ["T", "check", "ishigami.toml", "--set", "design.samples=100"],
+     ["design.samples = 100", "power of two"],
+     {"xfail": "check accepts it, run rejects it: src/io/scene.cpp check_design() does not apply uq::Design's "
+               "size rule (sobol/saltelli-sobol samples a power of two)"}),
+    ("check", "--set NaN", ["T", "check", "bush.toml", "--set", "model.eps=nan"], ["model.eps = nan", "eps >= 0"]),
+    ("check", "--set unknown key", ["T", "check", "bush.toml", "--set", "model.kk=0.9"],
+     ["model.kk = 0.9", "did you mean model.k?"]),
+    ("check", "--set without '='", ["T", "check", "bush.toml", "--set", "model.k"], ["--set = model.k", "missing '='"]),
+    ("check", "--set huge integer", ["T", "check", "bush.toml", "--set", "design.samples=99999999999999999999"],
+     ["design.samples", "99999999999999999999"]),
+    # ---- solve ----------------------------------------------------------------------------------
+    ("solve", "bad scene", ["T", "solve", "unknown-key.toml"], ["solver.horizn = 50", "did you mean solver.horizon?"]),
+    ("solve", "--set out of range", ["T", "solve", "bush.toml", "--set", "model.omega_t=-1"],
+     ["model.omega_t = -1", "omega_t > 0"]),
+    ("solve", "--times not a number", ["T", "solve", "bush.toml", "--times", "1,abc"], ["--times = abc", "finite times >= 0"]),
+    ("solve", "--times negative", ["T", "solve", "bush.toml", "--times", "-1"], ["--times = -1", "finite times >= 0"]),
+    ("solve", "--times after the horizon", ["T", "solve", "bush.toml", "--times", "5,1e9"], ["--times", "1e+09", "horizon"],
+     {"xfail": "silently dropped (series has tau = [5] only): src/cli/cmd_solve.cpp parse_times() should reject "
+               "t > solver.horizon like outputs.times"}),
+    ("solve", "--out in a missing folder", ["T", "solve", "bush.toml", "--out", "no-dir/t.h5"], ["--out = no-dir/t.h5"],
+     {"absent": ["no-dir"]}),
+    ("solve", "--out under a plain file", ["T", "solve", "bush.toml", "--out", "a-file/t.h5"], ["--out = a-file/t.h5"],
+     {"same": ["a-file"]}),
+    ("solve", "replay: --sample out of range", ["T", "solve", "result.h5", "--sample", "1000000"],
+     ["--sample = 1000000", "0 <= I < 32"], {"same": ["result.h5"]}),
+    ("solve", "replay: --sample missing", ["T", "solve", "result.h5"], ["--sample", "0 <= I < N"], {"same": ["result.h5"]}),
+    ("solve", "binary input", ["T", "solve", "binary.toml"], ["binary.toml", "binary data"]),
+    # ---- run (2 ranks) ----------------------------------------------------------------------------
+    ("run", "bad scene, no output file", ["RUN", "unknown-key.toml", "--out", "r1.h5"], ["solver.horizn = 50"],
+     {"absent": ["r1.h5", "r1.h5.tmp"]}),
+    ("run", "default output name not created", ["RUN", "nan.toml"], ["model.omega1 = nan"], {"absent": ["nan.h5"]}),
+    ("run", "--set lognormal sigma < 0", ["RUN", "lognormal.toml", "--set", "uncertain.k.sigma=-1", "--out", "r2.h5"],
+     ["uncertain.k.sigma = -1", "sigma > 0"], {"absent": ["r2.h5", "r2.h5.tmp"]}),
+    ("run", "sobol samples not a power of two", ["RUN", "ishigami.toml", "--set", "design.samples=100", "--out", "r3.h5"],
+     ["design.samples = 100", "power of two"], {"absent": ["r3.h5", "r3.h5.tmp"]}),
+    ("run", "existing output without --resume/--force", ["RUN", "ishigami.toml", "--out", "existing.h5"],
+     ["--out = existing.h5", "file exists", "--resume", "--force"], {"same": ["existing.h5"]}),
+    ("run", "existing result without --resume/--force", ["RUN", "ishigami.toml", "--out", "result.h5"],
+     ["--out = result.h5", "file exists"], {"same": ["result.h5"]}),
+    ("run", "--resume of another scene's result", ["RUN", "other.toml", "--out", "result.h5", "--resume"],
+     ["--resume = result.h5", "same scene"], {"same": ["result.h5"]}),
+    ("run", "--resume with another seed", ["RUN", "ishigami.toml", "--set", "design.seed=2", "--out", "result.h5", "--resume"],
+     ["--resume = result.h5"], {"same": ["result.h5"]}),
+    ("run", "--resume of a file that is not HDF5", ["RUN", "ishigami.toml", "--out", "existing.h5", "--resume"],
+     ["existing.h5", "not an HDF5 file"], {"same": ["existing.h5"]}),
+    ("run", "--resume and --force together", ["RUN", "ishigami.toml", "--out", "result.h5", "--resume", "--force"],
+     ["--resume", "--force"], {"same": ["result.h5"],
+                               "xfail": "CLI11's message is two lines without 'error:' or '(allowed: ...)': "
+                                        "src/cli/main.cpp should print a CLI::ParseError as one line"}),
+    ("run", "--force onto a file that is not a result", ["RUN", "ishigami.toml", "--out", "existing.h5", "--force"],
+     ["--out = existing.h5", "not"], {"same": ["existing.h5"],
+                                      "xfail": "DATA LOSS: --force deletes any file (even the scene): "
+                                               "src/ensemble/run.cpp should replace only HDF5 result files"}),
+    ("run", "--force onto a directory", ["RUN", "ishigami.toml", "--out", "emptydir", "--force"],
+     ["--out = emptydir", "directory"], {"xfail": "an empty directory is removed and replaced by the file: "
+                                                  "src/ensemble/run.cpp (fs::remove on a directory)"}),
+    ("run", "--out in a missing folder", ["RUN", "ishigami.toml", "--out", "no-dir/r.h5"], ["--out = no-dir/r.h5"],
+     {"absent": ["no-dir"], "xfail": "exit 1, 'HDF5: creating no-dir/r.h5.tmp failed' from each rank: "
+                                     "src/ensemble/run.cpp should check the folder and throw ConfigError"}),
+    ("run", "--out under a plain file", ["RUN", "ishigami.toml", "--out", "a-file/r.h5"], ["--out = a-file/r.h5"],
+     {"same": ["a-file"], "xfail": "exit 1 from each rank, as above"}),
+    ("run", "--max-chunk 0", ["RUN", "ishigami.toml", "--out", "r4.h5", "--max-chunk", "0"], ["--max-chunk", "0"],
+     {"absent": ["r4.h5"], "xfail": "CLI11's two-line message: src/cli/main.cpp"}),
+    # ---- estimate ---------------------------------------------------------------------------------
+    ("estimate", "--x NaN", ["T", "estimate", "--x", "nan"], ["x = nan", "-1 <= x < 1"]),
+    ("estimate", "--x inf", ["T", "estimate", "--x", "inf"], ["x = inf"]),
+    ("estimate", "--x at the stop (x = 1)", ["T", "estimate", "--x", "1"], ["x = 1", "x < 1"],
+     {"xfail": "accepted with tau20 = 0, T = 0 although the help says -1 <= x < 1: src/cli/cmd_estimate.cpp"}),
+    ("estimate", "--x not a number", ["T", "estimate", "--x", "abc"], ["--x", "abc"],
+     {"xfail": "CLI11's two-line 'Could not convert' message: src/cli/main.cpp"}),
+    ("estimate", "--set out of range", ["T", "estimate", "--x", "0.5", "--set", "model.k=2"], ["model.k = 2", "0 <= k <= 1"]),
+    ("estimate", "--set negative stiffness", ["T", "estimate", "--x", "0.5", "--set", "model.omega0_sq=-1"],
+     ["model.omega0_sq = -1", "omega0_sq >= 0"]),
+    ("estimate", "--set a key that is not a model parameter", ["T", "estimate", "--x", "0.5", "--set", "design.samples=4"],
+     ["design.samples"], {"xfail": "silently ignored: src/cli/cmd_estimate.cpp should accept model.* keys only"}),
+    # ---- summary ----------------------------------------------------------------------------------
+    ("summary", "a scene instead of a result file", ["T", "summary", "ishigami.toml"], ["FILE = ishigami.toml", "not an HDF5 file"]),
+    ("summary", "missing file", ["T", "summary", "no-such.h5"], ["FILE = no-such.h5"]),
+    ("summary", "empty file", ["T", "summary", "empty.toml"], ["FILE = empty.toml", "not an HDF5 file"]),
+    ("summary", "an HDF5 file that is not a result file", ["T", "summary", "trajectory.h5"],
+     ["FILE = trajectory.h5", "no scene attribute"], {"same": ["trajectory.h5"]}),
+]
+
+
+def sha(path):
+    if os.path.isdir(path):
+        return "dir:" + ",".join(sorted(os.listdir(path)))
+    with open(path, "rb") as f:
+        return hashlib.sha256(f.read()).hexdigest()
+
+
+def strip_mpirun(lines):
+    """Drop Open MPI's own banners (blocks between lines of dashes) that `mpirun` without -q adds."""
+    out, inside = [], False
+    for ln in lines:
+        if ln.startswith("-----"):
+            inside = not inside
+            continue
+        if not inside:
+            out.append(ln)
+    return out
+
+
+def main():
+    tribomc, work = os.path.abspath(sys.argv[1]), os.path.abspath(sys.argv[2])
+    groups = set(sys.argv[3:]) or {"check", "solve", "run", "estimate", "summary"}
+    env = dict(os.environ, OMPI_ALLOW_RUN_AS_ROOT="1", OMPI_ALLOW_RUN_AS_ROOT_CONFIRM="1",
+               OMPI_MCA_rmaps_base_oversubscribe="1")
+    mpirun = shutil.which("mpirun") or "mpirun"
+    shutil.rmtree(work, ignore_errors=True)
+    os.makedirs(work)
+    for name, data in FILES.items():
+        if name.endswith("/"):
+            os.makedirs(os.path.join(work, name))
+            continue
+        with open(os.path.join(work, name), "wb") as f:
+            f.write(data.encode() if isinstance(data, str) else data)
+    # A real result file (for --resume and replay cases) and a trajectory file (not a result file).
+    if groups & {"run", "solve"}:
+        subprocess.run([mpirun, "-q", "-n", "2", tribomc, "run", "ishigami.toml", "--out", "result.h5", "--quiet"],
+                       cwd=work, env=env, check=True)
+    if "summary" in groups:
+        subprocess.run([tribomc, "solve", "bush.toml", "--out", "trajectory.h5"], cwd=work, env=env, check=True,
+                       stdout=subprocess.DEVNULL)
+
+    failures, n, xfails = [], 0, 0
+    for case in CASES:
+        group, name, args, want = case[:4]
+        opts = case[4] if len(case) > 4 else {}
+        if group not in groups:
+            continue
+        n += 1
+        cmd = []
+        for a in args:
+            if a == "T":
+                cmd.append(tribomc)
+            elif a == "RUN":
+                cmd += [mpirun, "-q", "-n", "2", tribomc, "run"]
+            else:
+                cmd.append(a)
+        same = {p: sha(os.path.join(work, p)) for p in opts.get("same", [])}
+        r = subprocess.run(cmd, cwd=work, env=env, capture_output=True, text=True, errors="replace", timeout=120)
+        lines = strip_mpirun([ln for ln in r.stderr.splitlines() if ln.strip()])
+        problems = []
+        if r.returncode != 2:
+            problems.append(f"exit {r.returncode}, expected 2")
+        if len(lines) != 1:
+            problems.append(f"{len(lines)} lines on stderr, expected 1")
+        line = lines[0] if lines else ""
+        if not line.startswith("error: "):
+            problems.append("the line does not start with 'error: '")
+        if "(allowed: " not in line:
+            problems.append("no '(allowed: ...)' in the message")
+        for w in want:
+            if w not in line:
+                problems.append(f"message lacks {w!r}")
+        for p in opts.get("absent", []):
+            if os.path.exists(os.path.join(work, p)):
+                problems.append(f"{p} was left behind")
+        for p, h in same.items():
+            if not os.path.exists(os.path.join(work, p)):
+                problems.append(f"{p} was removed")
+            elif sha(os.path.join(work, p)) != h:
+                problems.append(f"{p} was changed")
+        xfail = opts.get("xfail")
+        shown = " | ".join(lines) if lines else "(nothing on stderr)"
+        if problems and xfail:
+            xfails += 1
+            print(f"XFAIL [{group}] {name}: {'; '.join(problems)}\n      known: {xfail}")
+        elif problems:
+            failures.append(name)
+            print(f"FAIL  [{group}] {name}: {'; '.join(problems)}\n      cmd: {' '.join(cmd)}\n      stderr: {shown}")
+        elif xfail:
+            print(f"XPASS [{group}] {name}: passes now; remove its xfail mark ({xfail})\n      {shown}")
+        else:
+            print(f"ok    [{group}] {name}\n      {shown}")
+    print(f"{n} cases: {n - len(failures) - xfails} ok, {xfails} known gaps (xfail), {len(failures)} failed")
+    return 1 if failures or n == 0 else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

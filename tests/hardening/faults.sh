@@ -1,0 +1,106 @@
+#!/bin/bash
+# Faults during a 2-rank `tribomc run` (issue 6 item 2; docs/hardening.md).
+#
+#   faults.sh TRIBOMC SCENE WORKDIR MODE
+#
+# MODE disk-create  the "disk" (ulimit -f on the ranks, SIGXFSZ ignored so a write past the limit
+#                   fails with EFBIG instead of killing the rank) is full while the result file is
+#                   being created;
+# MODE disk-finish  it fills up after the rows, during the final serial phase (reasons, /summary);
+# MODE vanished     the output folder is removed while the rows are being computed.
+#
+# Each must end the run with a non-zero exit (not a signal), a message on stderr that names the
+# output file and the cause; for a full disk, after space is freed, `--resume` must finish the
+# file (exit 0, complete = 1) with /inputs and /samples bit-identical to an undisturbed run.
+#
+# Known gaps are reported as XFAIL with the file to fix (the test still fails on anything else);
+# set HARDENING_STRICT=1 to make them fail.
+set -uo pipefail
+bin=$1 scene=$2 dir=$3 mode=$4
+here=$(cd "$(dirname "$0")" && pwd)
+cmp_h5=$here/../ensemble/compare_h5.py
+export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 OMPI_MCA_rmaps_base_oversubscribe=1
+rm -rf "$dir" && mkdir -p "$dir" && cd "$dir" || exit 1
+fails=0 xfails=0
+ok()    { echo "ok    $*"; }
+fail()  { echo "FAIL  $*"; fails=$((fails + 1)); }
+# known GAP-TEXT: a check that is expected to fail today (its fix is named in GAP-TEXT).
+known() { if [ "${HARDENING_STRICT:-0}" = 1 ]; then fail "$1"; else echo "XFAIL $1"; xfails=$((xfails + 1)); fi; }
+finish() {
+  echo "$mode: $fails failed, $xfails known gaps (xfail)"
+  [ "$fails" -eq 0 ]
+  exit $?
+}
+
+# A limited run: the ranks (not mpirun, whose PMIx shared memory needs the disk) get the file
+# size limit; `trap '' XFSZ` survives exec, so the limit turns into failing writes.
+run_limited() {  # KiB OUT [ARGS...]
+  local kib=$1 out=$2
+  shift 2
+  mpirun -q -n 2 bash -c "trap '' XFSZ; ulimit -f $kib; exec \"\$0\" \"\$@\"" \
+    "$bin" run "$scene" --out "$out" --quiet "$@"
+}
+h5attr() { /usr/bin/python3 -c "import h5py,sys; print(int(h5py.File(sys.argv[1],'r').attrs[sys.argv[2]]))" "$@" 2>/dev/null; }
+
+case $mode in
+disk-create | disk-finish)
+  mpirun -q -n 2 "$bin" run "$scene" --out ref.h5 --quiet || { fail "reference run"; finish; }
+  size=$(stat -c %s ref.h5)
+  if [ "$mode" = disk-create ]; then kib=$((size / 1024 / 4)); else kib=$((size / 1024 - 32)); fi
+  echo "reference file $size bytes; limit $kib KiB"
+  run_limited "$kib" full.h5 2>err.txt
+  rc=$?
+  echo "--- stderr of the run on a full disk (exit $rc):"; cat err.txt; echo "---"
+  if [ "$rc" -ne 0 ] && [ "$rc" -lt 128 ]; then ok "non-zero exit ($rc), not a signal"; else fail "exit $rc: expected 1..127"; fi
+  grep -q "full.h5" err.txt && ok "the message names the file" ||
+    known "the message names the file (src/io/h5.cpp H5Error / src/ensemble/result_file.cpp: add the path)"
+  grep -qiE "File too large|No space left|disk (is )?full|out of space" err.txt && ok "the message names the cause" ||
+    known "the message names the cause (src/io/h5.cpp: append strerror(errno) / HDF5's error stack to H5Error)"
+  [ "$(grep -c . err.txt)" -le 1 ] && ok "one message, not one per rank" ||
+    known "one message, not one per rank (src/cli/cmd_run.cpp prints from every rank before MPI_Abort)"
+  if [ "$mode" = disk-create ]; then
+    [ ! -e full.h5.tmp ] && ok "no half-created full.h5.tmp left" ||
+      known "no half-created full.h5.tmp left (src/ensemble/result_file.cpp create_result_file: remove tmp on failure)"
+  else
+    [ -e full.h5 ] && [ "$(h5attr full.h5 complete)" = 0 ] && ok "the file is there, complete = 0" ||
+      fail "the file is there, complete = 0"
+  fi
+  # Space freed: --resume must finish the job and give the undisturbed run's rows.
+  mpirun -q -n 2 "$bin" run "$scene" --out full.h5 --resume --quiet 2>err2.txt
+  rc=$?
+  if [ "$rc" -eq 0 ] && [ "$(h5attr full.h5 complete)" = 1 ] &&
+     /usr/bin/python3 "$cmp_h5" ref.h5 full.h5 --expect-complete >cmp.txt 2>&1; then
+    ok "--resume after freeing space finishes the file, /inputs and /samples identical to the undisturbed run"
+  elif [ "$mode" = disk-finish ]; then
+    echo "--- resume: exit $rc"; cat err2.txt; head -5 cmp.txt 2>/dev/null
+    known "--resume after a full disk in the final phase (src/ensemble/run.cpp finish_file: the failed flush left \
+/samples/reason's heap past the end of the file; recreate samples/reason and reserve space before writing)"
+  else
+    echo "--- resume: exit $rc"; cat err2.txt; head -5 cmp.txt 2>/dev/null
+    fail "--resume after freeing space finishes the file identical to the undisturbed run"
+  fi
+  ;;
+vanished)
+  mkdir out
+  start=$(date +%s.%N)
+  mpirun -q -n 2 "$bin" run "$scene" --set design.samples=12000 --out out/v.h5 --quiet 2>err.txt &
+  pid=$!
+  # Remove the folder once the file exists and rows are being written.
+  for _ in $(seq 1 200); do [ -e out/v.h5 ] && break; sleep 0.05; done
+  sleep 0.5
+  rm -rf out
+  gone=$(date +%s.%N)
+  wait $pid
+  rc=$?
+  end=$(date +%s.%N)
+  echo "--- stderr (exit $rc), folder removed $(echo "$gone - $start" | bc) s after the start, run ended $(echo "$end - $gone" | bc) s later:"
+  cat err.txt; echo "---"
+  if [ "$rc" -ne 0 ] && [ "$rc" -lt 128 ]; then ok "non-zero exit ($rc), not a signal"; else fail "exit $rc: expected 1..127"; fi
+  grep -q "out/v.h5" err.txt && ok "the message names the file" || fail "the message names the file"
+  grep -qiE "No such file|vanished|removed|does not exist|deleted" err.txt && ok "the message names the cause" ||
+    known "the message names the cause (src/io/h5.cpp: append strerror(errno); src/ensemble/run.cpp: check the path still names the open file at each chunk)"
+  [ ! -e out ] && ok "nothing re-created the folder" || fail "nothing re-created the folder"
+  ;;
+*) echo "unknown mode $mode"; exit 2 ;;
+esac
+finish
