@@ -5,6 +5,9 @@
 #include <cstring>
 #include <stdexcept>
 
+#include "tribomc/ensemble/sampler.hpp"
+#include "tribomc/ensemble/sensitivity_pass.hpp"
+#include "tribomc/io/scene.hpp"
 #include "tribomc/model/errors.hpp"
 #include "tribomc/uq/stats.hpp"
 
@@ -37,6 +40,11 @@ SummaryEntry ientry(std::string path, std::vector<std::int64_t> i) {
 }
 }  // namespace
 
+bool SummaryEntry::finite() const {
+    if (is_int || is_string) return true;
+    return std::all_of(d.begin(), d.end(), [](double x) { return std::isfinite(x); });
+}
+
 std::vector<SummaryEntry> postpass(hid_t f, const Layout& L, const std::vector<int>& scalars,
                                    const std::vector<int>& series, const PostpassOptions& o) {
     std::vector<SummaryEntry> out;
@@ -63,14 +71,19 @@ std::vector<SummaryEntry> postpass(hid_t f, const Layout& L, const std::vector<i
                 if (status[static_cast<std::size_t>(r + j)] == 0) v.push_back(buf[static_cast<std::size_t>(j)]);
         }
         const std::vector<double> sorted = uq::sorted_without_nan(v);
-        out.push_back(entry(base + "quantile_levels", levels));
-        out.push_back(entry(base + "quantiles", uq::quantiles_sorted(sorted, levels)));
-        const uq::Histogram h = uq::histogram(sorted);
-        out.push_back(entry(base + "histogram_edges", h.edges));
-        out.push_back(ientry(base + "histogram_counts", h.counts));
+        // Quantiles and histograms exist only with data (an empty column has none: left out, and
+        // n_valid = 0 says why).
+        if (!sorted.empty()) {
+            out.push_back(entry(base + "quantile_levels", levels));
+            out.push_back(entry(base + "quantiles", uq::quantiles_sorted(sorted, levels)));
+            const uq::Histogram h = uq::histogram(sorted);
+            out.push_back(entry(base + "histogram_edges", h.edges));
+            out.push_back(ientry(base + "histogram_counts", h.counts));
+        }
         const auto it = o.exceed.find(name);
         if (it != o.exceed.end()) {
             for (double t : it->second) {
+                if (sorted.empty()) break;
                 const uq::Exceedance x = uq::exceedance(sorted, t, o.level);
                 const std::string eb = base + "exceed/" + format_number(t) + "/";
                 out.push_back(entry(eb + "probability", {x.probability}, {0}));
@@ -112,6 +125,19 @@ std::vector<SummaryEntry> postpass(hid_t f, const Layout& L, const std::vector<i
         out.push_back(entry(base + "quantile_levels", levels));
         out.push_back(entry(base + "quantiles", q, {levels.size(), static_cast<hsize_t>(T)}));
     }
+
+    // Sensitivity, regime map, bifurcation: the items go with the scalar columns.
+    if (o.analysis && !scalars.empty() && io::has_attr(f, "scene")) {
+        const io::Scene scene = io::parse_scene(io::read_attr_string(f, "scene"), "the result file's scene attribute");
+        const Sampler sampler(scene);
+        const std::vector<AnalysisItem> all = analysis_items(f, L, scene);
+        const std::size_t nS = L.scalars.size();
+        std::vector<AnalysisItem> mine;
+        for (std::size_t j = 0; j < all.size(); ++j)
+            if (std::find(scalars.begin(), scalars.end(), static_cast<int>(j % nS)) != scalars.end()) mine.push_back(all[j]);
+        auto e = analysis_pass(f, L, scene, sampler.design(), mine);
+        out.insert(out.end(), std::make_move_iterator(e.begin()), std::make_move_iterator(e.end()));
+    }
     return out;
 }
 
@@ -141,10 +167,18 @@ std::vector<char> pack(const std::vector<SummaryEntry>& es) {
         const std::size_t at = b.size();
         b.resize(at + e.path.size());
         if (!e.path.empty()) std::memcpy(b.data() + at, e.path.data(), e.path.size());
-        put<std::uint8_t>(b, e.is_int ? 1 : 0);
+        put<std::uint8_t>(b, e.is_string ? 2 : e.is_int ? 1 : 0);
         put<std::uint64_t>(b, e.shape.size());
         for (hsize_t s : e.shape) put<std::uint64_t>(b, s);
-        if (e.is_int) {
+        if (e.is_string) {
+            put<std::uint64_t>(b, e.s.size());
+            for (const auto& x : e.s) {
+                put<std::uint64_t>(b, x.size());
+                const std::size_t p = b.size();
+                b.resize(p + x.size());
+                if (!x.empty()) std::memcpy(b.data() + p, x.data(), x.size());
+            }
+        } else if (e.is_int) {
             put<std::uint64_t>(b, e.i.size());
             for (auto x : e.i) put(b, x);
         } else {
@@ -163,11 +197,21 @@ std::vector<SummaryEntry> unpack(const std::vector<char>& b) {
         if (pos + n > b.size()) throw std::runtime_error("postpass: truncated message");
         e.path.assign(b.data() + pos, n);
         pos += n;
-        e.is_int = get<std::uint8_t>(b, pos) != 0;
+        const auto kind = get<std::uint8_t>(b, pos);
+        e.is_int = kind == 1;
+        e.is_string = kind == 2;
         e.shape.resize(get<std::uint64_t>(b, pos));
         for (auto& s : e.shape) s = get<std::uint64_t>(b, pos);
         const auto m = get<std::uint64_t>(b, pos);
-        if (e.is_int) {
+        if (e.is_string) {
+            e.s.resize(m);
+            for (auto& x : e.s) {
+                const auto len = get<std::uint64_t>(b, pos);
+                if (pos + len > b.size()) throw std::runtime_error("postpass: truncated message");
+                x.assign(b.data() + pos, len);
+                pos += len;
+            }
+        } else if (e.is_int) {
             e.i.resize(m);
             for (auto& x : e.i) x = get<std::int64_t>(b, pos);
         } else {
@@ -178,8 +222,17 @@ std::vector<SummaryEntry> unpack(const std::vector<char>& b) {
     return es;
 }
 
-void write_entries(hid_t f, const std::vector<SummaryEntry>& es) {
+std::size_t write_entries(hid_t f, const std::vector<SummaryEntry>& es) {
+    std::size_t skipped = 0;
     for (const auto& e : es) {
+        if (!e.finite()) {  // an undefined statistic is not stored (see the header)
+            ++skipped;
+            continue;
+        }
+        if (e.is_string) {
+            io::write_strings(f, e.path, e.s);
+            continue;
+        }
         const bool scalar = e.shape.size() == 1 && e.shape[0] == 0;
         if (scalar) {
             if (e.is_int) io::write_scalar(f, e.path, e.i.at(0));
@@ -190,6 +243,7 @@ void write_entries(hid_t f, const std::vector<SummaryEntry>& es) {
             io::write_vector(f, e.path, e.d, e.shape);
         }
     }
+    return skipped;
 }
 
 }  // namespace tribomc::ensemble

@@ -3,6 +3,13 @@
 // one column (or one block of series columns) at a time: memory is a few columns, not the file.
 // The columns are shared out among the ranks; each rank returns its /summary entries, which rank 0
 // writes. Statistics come from tribomc::uq (stats.hpp); this file only reads and arranges.
+// The same pass also computes /sensitivity, /regime and /bifurcation (ensemble/sensitivity_pass.hpp)
+// from the design the file's `scene` attribute describes; those items go with the scalar columns
+// (item j to the rank holding scalar j mod n_scalars).
+//
+// Finiteness (DESIGN.md: no NaN or inf in /summary or /sensitivity): a statistic that is undefined
+// (no valid value, a std of one value, a constant output) is not stored; write_entries() leaves out
+// any entry holding a non-finite number, so nothing undefined reaches the file.
 #pragma once
 
 #include <hdf5.h>
@@ -24,6 +31,10 @@ struct SummaryEntry {
     std::vector<double> d;         // float64 data, or
     std::vector<std::int64_t> i;   // int64 data when is_int
     bool is_int = false;
+    std::vector<std::string> s{};  // variable-length strings when is_string (1-D)
+    bool is_string = false;
+    /// Every number finite (always true for int and string entries).
+    bool finite() const;
 };
 
 struct PostpassOptions {
@@ -33,6 +44,9 @@ struct PostpassOptions {
     std::int64_t block_bytes = 32 << 20;                 // largest series block read at once
     /// Rows that count for /summary (empty: all); ok rows only in any case.
     std::function<bool(std::int64_t)> counts;
+    /// Also compute /sensitivity, /regime, /bifurcation (sensitivity_pass.hpp) when the file has a
+    /// `scene` attribute.
+    bool analysis = true;
 };
 
 /// The post-pass entries of scalar columns `scalars` (indices into layout.scalars) and series
@@ -44,7 +58,8 @@ std::vector<SummaryEntry> postpass(hid_t f, const Layout& layout, const std::vec
 /// Wire format for sending entries to rank 0.
 std::vector<char> pack(const std::vector<SummaryEntry>& e);
 std::vector<SummaryEntry> unpack(const std::vector<char>& buf);
-/// Write entries (replacing datasets that exist).
-void write_entries(hid_t f, const std::vector<SummaryEntry>& e);
+/// Write entries (replacing datasets that exist), leaving out every entry that is not finite().
+/// Returns the number of entries left out.
+std::size_t write_entries(hid_t f, const std::vector<SummaryEntry>& e);
 
 }  // namespace tribomc::ensemble
