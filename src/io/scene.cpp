@@ -15,6 +15,7 @@
 #include <map>
 #include <sstream>
 
+#include "physical_detail.hpp"
 #include "scene_keys.hpp"
 #include "toml_util.hpp"
 #include "tribomc/io/json.hpp"
@@ -128,6 +129,7 @@ std::string dist_label(const uq::DistributionSpec& d) { return std::string("dist
 const std::vector<std::pair<std::string, std::vector<std::string>>>& top_sections() {
     static const std::vector<std::pair<std::string, std::vector<std::string>>> s = {
         {"model", key_names(model_keys())},
+        {"physical", [] { auto n = physical_input_names(); n.push_back("h_U"); return n; }()},
         {"effects", key_names(effects_keys())},
         {"solver", key_names(solver_keys())},
         {"classify", key_names(classify_keys())},
@@ -227,7 +229,7 @@ void apply_effects(Scene& s) {
         return;
     }
     auto rule = [&](const char* effect, const char* param, double value, bool explicit_set, bool& on) {
-        const bool uncertain = s.is_uncertain(param);
+        const bool uncertain = param_varies(s, param);  // uncertain, or derived from an uncertain physical input
         const bool implied = value != 0.0 || uncertain;
         if (!explicit_set) {
             on = implied;
@@ -442,8 +444,11 @@ Scene parse_table(const toml::table& root, const std::string& origin) {
     if (params.kind == ModelKind::Bush) model::validate(params, "model.");
     else model::validate_test_model(params);
 
+    read_physical(s, root);  // [physical] (issue 7); checked and mapped by finish_physical below
     if (const toml::table* u = section(root, "uncertain")) {
-        const auto allowed = allowed_inputs(params);
+        auto allowed = allowed_inputs(params);
+        if (params.kind == ModelKind::Bush)  // physical keys may be uncertain too (sampled in SI units)
+            for (const auto& n : physical_input_names()) allowed.push_back(n);
         for (auto&& [k, v] : *u) {
             const std::string name(k.str());
             const std::string path = "uncertain." + toml_key(name);
@@ -462,8 +467,9 @@ Scene parse_table(const toml::table& root, const std::string& origin) {
         std::sort(s.uncertain.begin(), s.uncertain.end(), [&](const auto& a, const auto& b) {
             return std::find(allowed.begin(), allowed.end(), a.name) < std::find(allowed.begin(), allowed.end(), b.name);
         });
-        check_uncertain_support(s);
+        if (!s.physical) check_uncertain_support(s);  // with [physical]: finish_physical checks the mapped corners
     }
+    finish_physical(s, root);
 
     read_section(s, sec("effects"), "effects", effects_keys(), s);
     apply_effects(s);
@@ -528,6 +534,11 @@ Section uncertain_section(const uq::DistributionSpec& d) {
 std::vector<Section> effective_sections(const Scene& s) {
     std::vector<Section> v;
     v.push_back(make_section("model", s.problem.params, model_keys(), model_mask(s.problem.params)));
+    for (const auto& n : derived_model_keys(s)) {  // from [physical]: listed there, not in [model]
+        auto& m = v.back();
+        m.order.erase(std::remove(m.order.begin(), m.order.end(), n), m.order.end());
+        m.values.erase(n);
+    }
     Section eff = make_section("effects", s, effects_keys());
     auto note = [&](const char* key, bool explicit_set, const char* param) {
         eff.comments[key] = explicit_set ? "explicit"
@@ -640,6 +651,7 @@ std::string effective_toml(const Scene& s, bool comments) {
                 if (auto it = sec.comments.find(k); it != sec.comments.end()) line += "  # " + it->second;
             out += line + "\n";
         }
+        if (sec.name == "model" && s.physical) out += "\n" + physical_effective_toml(s);
     }
     return out;
 }
@@ -710,6 +722,7 @@ void write_scene_json(JsonWriter& w, const Scene& s) {
     w.key("regime");
     if (const Section* r = find("regime")) section_json(w, *r);
     else w.null();
+    write_physical_json(w, s);  // physical, scales, units (null without [physical])
     w.end_object();
 }
 
@@ -729,6 +742,8 @@ const std::vector<KeyDoc>& scene_key_docs() {
         };
         const Scene s;
         add("model", model_keys(), s.problem.params);
+        for (const auto& d : physical_key_docs())
+            v.push_back({"physical", d.key, d.type, d.default_value, d.allowed, d.doc});
         add("effects", effects_keys(), s);
         add("solver", solver_keys(), s.problem.solver);
         add("classify", classify_keys(), s.problem.classify);

@@ -16,6 +16,7 @@
 #include <string_view>
 #include <vector>
 
+#include "tribomc/model/physical.hpp"
 #include "tribomc/solver/solve.hpp"
 #include "tribomc/uq/spec.hpp"
 
@@ -46,6 +47,11 @@ struct Scene {
     std::optional<uq::RegimeSpec> regime;
     /// Effects set explicitly in [effects] (or by --set).
     EffectsSource effects_explicit;
+    /// [physical] (issue 7, io/physical_io.hpp): the dimensional inputs in SI units as given (a
+    /// key given only as [uncertain.NAME] holds its median). problem.params then holds their map
+    /// through eq. 15 at these nominal values; io::sample_params() maps each sample.
+    std::optional<model::Physical> physical;
+    bool has_physical() const { return physical.has_value(); }
     /// Where the scene came from (a path, or a label such as "<string>").
     std::string origin;
     /// The scene as run: the file's table with --set applied, re-serialised as canonical TOML
