@@ -2,6 +2,7 @@
 // the accuracy–cost study (issue 3 item 5; solver/work_precision.hpp). Writes DIR/work_precision.csv
 // and, when Debian's python3 with matplotlib is there, DIR/work_precision.png via
 // scripts/plot_work_precision.py (docs/work-precision.md).
+#include <algorithm>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -85,6 +86,23 @@ void run_wp(const WpArgs& a) {
         solver::write_csv(st, f);
     }
     std::printf("wrote %s\n", csv.string().c_str());
+    if (st.reference.ok()) {
+        // θ within 1e-3 after each impact, default settings against the reference (issue 3 item 8).
+        const auto pi = solver::post_impact_errors(
+            sc.problem, solver::with_setting(sc.problem, o.ref_method, o.ref_value, o.ref_rtol));
+        const fs::path pcsv = fs::path(a.out) / "post_impact.csv";
+        std::ofstream f(pcsv);
+        f << "impact_tau,err_theta_within_1e-3,theta_ref_at_1e-3\n";
+        double worst = 0.0;
+        for (const auto& x : pi) {
+            char b[128];
+            std::snprintf(b, sizeof b, "%.9g,%.6e,%.9g\n", x.tau, x.err_theta, x.theta_ref);
+            f << b;
+            worst = std::max(worst, x.err_theta);
+        }
+        std::printf("wrote %s (%zu impacts; default settings, worst theta error within 1e-3 after an impact: %.3e)\n",
+                    pcsv.string().c_str(), pi.size(), worst);
+    }
     if (!a.no_plot) {
         const std::string script = find_script(a, nullptr);
         const fs::path png = fs::path(a.out) / "work_precision.png";

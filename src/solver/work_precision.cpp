@@ -194,6 +194,43 @@ Study run_study(const Problem& base_in, const StudyOptions& o) {
     return st;
 }
 
+std::vector<PostImpact> post_impact_errors(const Problem& trial, const Problem& ref_problem, double window,
+                                           int points) {
+    std::vector<PostImpact> out;
+    Problem r0 = ref_problem;
+    r0.effects.events = true;
+    const SampleResult ev = solve(r0);
+    if (!ev.ok()) return out;
+    std::vector<double> times, impacts;
+    for (const Event& e : ev.events)
+        if (e.kind == EventKind::Impact && e.tau > 0.0 && e.tau + window <= r0.solver.horizon) {
+            impacts.push_back(e.tau);
+            for (int k = 1; k <= points; ++k) times.push_back(e.tau + window * k / points);
+        }
+    if (times.empty()) return out;
+    auto on_times = [&](Problem p) {
+        p.effects.series = true;
+        p.outputs.series = {"theta"};
+        p.outputs.times = times;
+        p.outputs.grid_points = 0;
+        return solve(p);
+    };
+    const SampleResult a = on_times(trial), b = on_times(ref_problem);
+    if (!a.ok() || !b.ok() || a.series.theta.size() != times.size() || b.series.theta.size() != times.size()) return out;
+    for (std::size_t i = 0; i < impacts.size(); ++i) {
+        PostImpact pi;
+        pi.tau = impacts[i];
+        for (int k = 0; k < points; ++k) {
+            const std::size_t j = i * static_cast<std::size_t>(points) + static_cast<std::size_t>(k);
+            const double d = std::fabs(a.series.theta[j] - b.series.theta[j]) / std::max(std::fabs(b.series.theta[j]), 1e-3);
+            pi.err_theta = std::max(pi.err_theta, d);
+        }
+        pi.theta_ref = b.series.theta[i * static_cast<std::size_t>(points) + static_cast<std::size_t>(points - 1)];
+        out.push_back(pi);
+    }
+    return out;
+}
+
 const char* csv_header() {
     return "method,knob,value,err_p,err_theta,err_wear,err_events,events_unmatched,wall_median_s,wall_min_s,cpu_median_s,repeats,"
            "steps,rejected_steps,events,rhs_evals,modes,status,reason";

@@ -102,3 +102,23 @@ TEST_CASE("work-precision: an unknown method is rejected by name", "[work_precis
     CHECK_THROWS_WITH(knob_of("spectral"), Catch::Contains("spectral"));
     CHECK(knob_of("direct") == "direct_step");
 }
+
+TEST_CASE("post-impact theta errors: one row per impact, small for the reference against itself refined",
+          "[work_precision]") {
+    Problem base = short_fig3();
+    base.solver.horizon = 5.0;
+    base.outputs.grid_stop = 5.0;
+    base.outputs.grid_points = 51;
+    const Problem ref = with_setting(base, "modal-memory", 200, 1e-12);
+    const auto good = post_impact_errors(with_setting(base, "modal-memory", 120, 1e-12), ref);
+    const auto bad = post_impact_errors(with_setting(base, "modal-quasistatic", 20, 1e-10), ref);
+    REQUIRE(good.size() == 2);  // impacts at τ ≈ 1.85 and 4.69
+    REQUIRE(bad.size() == good.size());
+    CHECK(good[0].tau == Approx(1.8509).margin(1e-3));
+    for (std::size_t i = 0; i < good.size(); ++i) {
+        CHECK(good[i].err_theta < 5e-8);  // measured 7e-9, 5e-9
+        // MODEL.md: the quasi-static tail misses θ right after a flux jump (~1e-2 with few modes)
+        CHECK(bad[i].err_theta > 1e-3);
+        CHECK(good[i].theta_ref > 0.0);
+    }
+}

@@ -86,6 +86,16 @@ struct Study {
 /// has ok = false and its reason.
 Study run_study(const Problem& base, const StudyOptions& o);
 
+/// θ(1,·) just after each impact (issue 3 item 8): the error of `trial` against `ref_problem`
+/// over (τ_i, τ_i + window] at `points` equally spaced times, per impact τ_i of the reference.
+struct PostImpact {
+    double tau = 0.0;        // impact time (reference)
+    double err_theta = 0.0;  // MODEL.md's norm over the window
+    double theta_ref = 0.0;  // reference θ(1,·) at the window's end
+};
+std::vector<PostImpact> post_impact_errors(const Problem& trial, const Problem& ref_problem, double window = 1e-3,
+                                           int points = 10);
+
 /// The CSV (header + one line per row): method,knob,value,err_p,err_theta,err_wear,err_events,
 /// events_unmatched,wall_median_s,wall_min_s,cpu_median_s,repeats,steps,rejected_steps,events,rhs_evals,modes,
 /// status,reason.
