@@ -6,28 +6,41 @@
 //    mechanics: a' = −λa + g·p. max_step() keeps λ·h inside DOP853's real stability interval.
 //  - fast states (λ > ode_rate: the higher modes, the memory-tail pseudo-modes, or the PDE's stiff
 //    eigenmodes) live outside the ODE and are advanced EXACTLY in accept_step, from the step's
-//    flux Q(τ) (the dense output) interpolated at Chebyshev points (advance_mode, φ-functions).
-//    Inside a step (RK stages, event location, dense output) their value at t = t0 + Δ is
-//    approximated with Q linear between its value Q0 at the step start and the current Q(t):
-//        a(t) ≈ e^{−λΔ}·a(t0) + Δ·[(φ1 − φ2)(−λΔ)·Q0 + φ2(−λΔ)·Q(t)],
-//    error ≈ Q''·min(Δ³/12, 1/λ³) per mode, and the step's end state is then replaced by the exact one.
-// With the current flux Q(t) = g·p(t) entering linearly (also through the quasi-static feed-through
-// qp), p = P0 + T·g·p is solved exactly: p = P0/(1 − T·g).
-// Q0 after an event (impact, stick end, contact change) is the flux with the post-event sliding
-// factor: the RK evaluates its right-hand side at the step start with the post-event state, and
-// contact() at t = t0 records it (the only state contact() keeps; it does not depend on Q0 at Δ = 0).
+//    flux Q(τ) (the dense output) interpolated at Chebyshev points (φ-functions).
+//
+// Inside a step (RK stages, event location) the fast states at t = t0 + Δ are the exact response
+// to a model Q̂ of the flux on (t0, t): a polynomial in σ = (u − t0)/Δ through Q(t0) and the
+// current flux Q(t) = g·p(t), whose remaining K coefficients match K probe moments
+// ∫ e^{−ρ_i(t−u)}·Q(u) du that the RK integrates as extra states (y_i' = −ρ_i·y_i + Q, ρ_i =
+// 0.5·(i+1)), to its own order. The RK then integrates an ODE that the true trajectory satisfies
+// up to O(Q^{(K+2)}·Δ^{K+2}) in the fast part of p (K = solver.heat_predictor, default 2), instead
+// of a linear interpolation whose O(Q''Δ³) error the error control cannot see. Q(t) enters
+// linearly (also through the quasi-static feed-through qp), so p = P0 + T·g·p is solved exactly:
+// p = P0/(1 − T·g). Q(t0) after an event is the post-event flux: the RK evaluates its right-hand
+// side at the step start with the post-event state, and contact() at t = t0 records it.
+//
+// Cost per contact() call (issue 3 item 8): the fast states' response is Σ_j w_j·e^{−λ_jΔ}a_j(t0)
+// plus Σ_k ĉ_k·Σ_j w_j·k!·φ_{k+1}(−λ_jΔ). Modes with λΔ < 1 enter through Taylor series in Δ over
+// prefix power sums (O(19·K) per call, however many they are), modes with λΔ ≥ 40 through the
+// algebraic asymptotics of φ summed with suffix sums of w/λ^m (O(K²)); only the modes in between
+// cost an exponential each (≈ 20 at the default 60 modes + memory tail).
+// After accept_step the step's own (exact) flux polynomial serves outputs on the step (θ on the
+// grid, p_max, θ_max): there a_j(Δ) = e^{−λ_jΔ}·d_j + s_j(Δ) with the particular solution
+// s_j = Σ_m (−1)^m Q̂^{(m)}/λ_j^{m+1}, summed over the modes as one polynomial (StepCache).
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <memory>
+#include <numeric>
 #include <stdexcept>
 #include <string>
 
 #include "tribomc/model/errors.hpp"
 #include "tribomc/solver/coupling.hpp"
 #include "tribomc/solver/heat.hpp"
-#include "tribomc/solver/heat_direct.hpp"
 #include "tribomc/solver/heat_coupling.hpp"
+#include "tribomc/solver/heat_direct.hpp"
 
 namespace tribomc::solver {
 
@@ -35,27 +48,277 @@ namespace {
 
 using heat::Kernel;
 
-class KernelCoupling final : public Coupling {
-public:
-    KernelCoupling(const model::Params& p, bool wear, Kernel k, const HeatCouplingKnobs& kn)
-        : h_(p.h_U), kw_(p.kw), wear_(wear), nodes_(kn.flux_nodes), k_(std::move(k)) {
-        for (int j = 0; j < k_.size(); ++j) (k_.lambda[j] <= kn.ode_rate ? slow_ : fast_).push_back(j);
-        double lmax = 0.0;
-        for (int j : slow_) lmax = std::max(lmax, k_.lambda[j]);
-        max_step_ = lmax > 0.0 ? kn.stability / lmax : std::numeric_limits<double>::infinity();
-        a_.assign(fast_.size(), 0.0);
-        a_prev_.assign(fast_.size(), 0.0);
-        work_.assign(static_cast<std::size_t>(nodes_ + 2), 0.0);
-        q_.assign(static_cast<std::size_t>(nodes_), 0.0);
+constexpr int kMaxDeg = 20;       // flux polynomials have at most 20 coefficients (flux_nodes ≤ 20)
+constexpr double kDead = 40.0;    // e^{−40} ≈ 4e-18: a transient with λΔ beyond this is gone
+constexpr double kNegligible = 1e-17;  // |w·d| below this: the transient cannot change p or θ
+
+constexpr int kFactN = 32;
+constexpr std::array<double, kFactN> kFact = [] {
+    std::array<double, kFactN> a{};
+    a[0] = 1.0;
+    for (int i = 1; i < kFactN; ++i) a[static_cast<std::size_t>(i)] = a[static_cast<std::size_t>(i - 1)] * i;
+    return a;
+}();
+inline double fact(int k) { return kFact[static_cast<std::size_t>(k)]; }
+constexpr std::array<double, kFactN> kInvFact = [] {
+    std::array<double, kFactN> a{};
+    for (int i = 0; i < kFactN; ++i) a[static_cast<std::size_t>(i)] = 1.0 / kFact[static_cast<std::size_t>(i)];
+    return a;
+}();
+constexpr std::array<double, 32> kInv = [] {
+    std::array<double, 32> a{};
+    for (int i = 1; i < 32; ++i) a[static_cast<std::size_t>(i)] = 1.0 / i;
+    return a;
+}();
+
+// φ_0..φ_kmax at −x (x ≥ 0, kmax ≤ 6) for the in-step sums, cheaper than heat::phi_functions
+// (which serves any order): for x ≥ 1 the forward recurrence φ_{k+1} = (1/k! − φ_k)/x (relative
+// error growth Π k/x ≤ 6! = 720 ulps at worst, ≤ 24 for kmax ≤ 4), below that the Taylor series
+// of φ_kmax (terms fall by x/(kmax+1+i) ≤ 1/(kmax+1); the term count is chosen so the first
+// dropped term is below 1e-17 relative) and the backward recurrence φ_k = 1/k! − x·φ_{k+1},
+// which contracts.
+inline void phi_small(double x, int kmax, double* out) {
+    if (x >= 1.0) {
+        const double r = 1.0 / x;
+        out[0] = x < 745.0 ? std::exp(-x) : 0.0;
+        for (int k = 0; k < kmax; ++k) out[k + 1] = (kInvFact[static_cast<std::size_t>(k)] - out[k]) * r;
+        return;
+    }
+    const int n = x < 0.01 ? 5 : x < 0.1 ? 8 : x < 0.3 ? 11 : 16;
+    // φ_kmax(−x) = Σ_i (−x)^i/(i + kmax)!, Horner from the top.
+    double s = 0.0;
+    for (int i = n; i >= 0; --i) s = s * (-x) * kInv[static_cast<std::size_t>(i + kmax + 1)] + 1.0;
+    out[kmax] = s * kInvFact[static_cast<std::size_t>(kmax)];
+    for (int k = kmax; k-- > 0;) out[k] = kInvFact[static_cast<std::size_t>(k)] - x * out[k + 1];
+}
+
+// Δ·φ2(−λΔ) with x = λΔ and em1 = expm1(−x), stable for all x ≥ 0.
+inline double dphi2(double delta, double x, double em1) {
+    if (x < 1e-3) return delta * (0.5 - x / 6.0 + x * x / 24.0);
+    const double p1 = -em1 / x;
+    return delta * (1.0 - p1) / x;
+}
+
+// The fast states sorted by λ, with scaled suffix sums Ŝ_m[J] = Σ_{j≥J} w_j·(λ_J/λ_j)^m, so that
+// Σ_{j≥J} w_j/λ_j^m = Ŝ_m[J]/λ_J^m without overflow.
+struct FastModes {
+    int n = 0;
+    std::vector<double> lam, wp, wt;
+    std::vector<double> Sp, St;  // (kMaxDeg + 2) × (n + 1), row m
+    double sp(int m, int J) const { return Sp[static_cast<std::size_t>(m * (n + 1) + J)]; }
+    double st(int m, int J) const { return St[static_cast<std::size_t>(m * (n + 1) + J)]; }
+
+    void build() {
+        n = static_cast<int>(lam.size());
+        const std::size_t stride = static_cast<std::size_t>(n + 1);
+        Sp.assign((kMaxDeg + 2) * stride, 0.0);
+        St.assign((kMaxDeg + 2) * stride, 0.0);
+        // Ŝ_m[J] = w_J + (λ_J/λ_{J+1})^m·Ŝ_m[J+1]: O(n·m), every factor ≤ 1.
+        for (int m = 0; m < kMaxDeg + 2; ++m) {
+            double a = 0.0, b = 0.0;
+            for (int J = n; J-- > 0;) {
+                if (J + 1 < n) {
+                    const double r = std::pow(lam[static_cast<std::size_t>(J)] / lam[static_cast<std::size_t>(J + 1)], m);
+                    a *= r;
+                    b *= r;
+                }
+                a += wp[static_cast<std::size_t>(J)];
+                b += wt[static_cast<std::size_t>(J)];
+                Sp[static_cast<std::size_t>(m) * stride + static_cast<std::size_t>(J)] = a;
+                St[static_cast<std::size_t>(m) * stride + static_cast<std::size_t>(J)] = b;
+            }
+        }
+    }
+    // First index with λ_j ≥ x.
+    int first_at_least(double x) const {
+        return static_cast<int>(std::lower_bound(lam.begin(), lam.end(), x) - lam.begin());
+    }
+};
+
+// The fast states' response on (t0, t0 + Δ] to a flux polynomial Q̂(Δ) = Σ_k c_k·(Δ/hs)^k.
+struct StepCache {
+    double t0 = 0.0, hs = 1.0;
+    int deg = 0;
+    std::array<double, kMaxDeg + 1> c{};   // Q̂ in σ = Δ/hs
+    int jx = 0;                            // j < jx: φ-function path; j ≥ jx: transient + particular
+    int jhi = 0;                           // transients alive for j ∈ [jx, jhi)
+    std::vector<double> d;                 // d_j = a_j(t0) − s_j(0), j ≥ jx
+    std::array<double, kMaxDeg + 1> Pp{}, Pt{};  // Σ_j w_j s_j as a polynomial in σ
+    double sum_p0 = 0.0, sum_t0 = 0.0;     // Σ w_j a_j(t0)
+    double Q0 = 0.0;
+    bool valid = false;
+
+    double qhat(double sigma) const {
+        double r = 0.0;
+        for (int k = deg; k >= 0; --k) r = r * sigma + c[static_cast<std::size_t>(k)];
+        return r;
     }
 
-    int size() const override { return static_cast<int>(slow_.size()) + (wear_ ? 1 : 0); }
+    void build(const FastModes& F, const std::vector<double>& a0, double t0_, double hs_, int deg_, const double* coef) {
+        t0 = t0_;
+        hs = hs_ > 0.0 ? hs_ : 1.0;
+        deg = deg_;
+        for (int k = 0; k <= kMaxDeg; ++k) c[static_cast<std::size_t>(k)] = k <= deg ? coef[k] : 0.0;
+        Q0 = c[0];
+        // The particular form sums Σ_m (−1)^m m!·c_m·u^m/λ (u = 1/(λ·hs)); its round-off is
+        // ε·Σ|terms|. Use it from the first mode where the derivative terms stay within 10× the
+        // polynomial's size (u falls with λ, so the test is monotone); φ-functions below that.
+        double cmax = 0.0;
+        for (int k = 0; k <= deg; ++k) cmax = std::max(cmax, std::fabs(c[static_cast<std::size_t>(k)]));
+        jx = 0;
+        while (jx < F.n) {
+            const double u = 1.0 / (F.lam[static_cast<std::size_t>(jx)] * hs);
+            double sz = 0.0, um = 1.0;
+            for (int m = 1; m <= deg; ++m) {
+                um *= u;
+                sz += fact(m) * std::fabs(c[static_cast<std::size_t>(m)]) * um;
+            }
+            if (sz <= 10.0 * cmax) break;
+            ++jx;
+        }
+        d.assign(static_cast<std::size_t>(F.n), 0.0);
+        sum_p0 = sum_t0 = 0.0;
+        for (int j = F.n; j-- > 0;) {
+            sum_p0 += F.wp[static_cast<std::size_t>(j)] * a0[static_cast<std::size_t>(j)];
+            sum_t0 += F.wt[static_cast<std::size_t>(j)] * a0[static_cast<std::size_t>(j)];
+        }
+        jhi = jx;
+        for (int j = jx; j < F.n; ++j) {
+            const double lam = F.lam[static_cast<std::size_t>(j)], u = 1.0 / (lam * hs);
+            // s_j(0) = Σ_m (−1)^m m!·c_m·u^m / λ (Horner in u)
+            double s = 0.0;
+            for (int m = deg; m >= 0; --m) s = s * (-u) + fact(m) * c[static_cast<std::size_t>(m)];
+            const double dj = a0[static_cast<std::size_t>(j)] - s / lam;
+            d[static_cast<std::size_t>(j)] = dj;
+            const double w = std::max(std::fabs(F.wp[static_cast<std::size_t>(j)]), std::fabs(F.wt[static_cast<std::size_t>(j)]));
+            if (w * std::fabs(dj) > kNegligible) jhi = j + 1;
+        }
+        // Σ_{j≥jx} w_j s_j(σ) = Σ_m (−1)^m G_m·d^mQ̂/dσ^m, G_m = Ŝ_{m+1}[jx]/(λ_jx·(λ_jx·hs)^m).
+        Pp.fill(0.0);
+        Pt.fill(0.0);
+        if (jx < F.n) {
+            const double lJ = F.lam[static_cast<std::size_t>(jx)], r = 1.0 / (lJ * hs);
+            for (int m = 0; m <= deg; ++m) {
+                const double sg = (m % 2 ? -1.0 : 1.0) * std::pow(r, m) / lJ;  // once per step
+                const double gp = sg * F.sp(m + 1, jx), gt = sg * F.st(m + 1, jx);
+                for (int i = 0; i + m <= deg; ++i) {
+                    const double f = c[static_cast<std::size_t>(i + m)] * fact(i + m) / fact(i);
+                    Pp[static_cast<std::size_t>(i)] += gp * f;
+                    Pt[static_cast<std::size_t>(i)] += gt * f;
+                }
+            }
+        }
+        valid = true;
+    }
+
+    // Σ_j w_j·a_j(t0 + Δ) for the weights `w` (wp or wt), Δ > 0; with T (if non-null) the
+    // coefficient Σ_j w_j·Δφ2(−λ_jΔ) of a linear deviation of the flux.
+    double eval(const FastModes& F, const std::vector<double>& a0, bool theta, double delta, double* T,
+                double* work) const {
+        const std::vector<double>& w = theta ? F.wt : F.wp;
+        const auto& P = theta ? Pt : Pp;
+        const double sigma = delta / hs;
+        double r = 0.0;
+        for (int k = deg; k >= 0; --k) r = r * sigma + P[static_cast<std::size_t>(k)];
+        double Tacc = 0.0;
+        if (jx > 0) {
+            std::array<double, kMaxDeg + 1> q{};
+            double f = 1.0;
+            for (int k = 0; k <= deg; ++k, f *= sigma) q[static_cast<std::size_t>(k)] = c[static_cast<std::size_t>(k)] * f;
+            const int nq = T ? std::max(deg + 1, 2) : deg + 1;  // φ2 is needed for T
+            for (int j = 0; j < jx; ++j) {
+                const double lam = F.lam[static_cast<std::size_t>(j)];
+                r += w[static_cast<std::size_t>(j)] *
+                     heat::advance_mode(a0[static_cast<std::size_t>(j)], lam, delta, q.data(), nq, work);
+                if (T) Tacc += w[static_cast<std::size_t>(j)] * delta * work[2];  // φ2 from advance_mode's table
+            }
+        }
+        const int jdead = std::max(jx, F.first_at_least(kDead / delta));
+        const int jend = T ? jdead : std::min(jdead, jhi);
+        for (int j = jx; j < jend; ++j) {
+            const double lam = F.lam[static_cast<std::size_t>(j)], x = lam * delta;
+            if (!T) {
+                r += w[static_cast<std::size_t>(j)] * d[static_cast<std::size_t>(j)] * std::exp(-x);
+                continue;
+            }
+            const double em1 = std::expm1(-x);
+            if (j < jhi) r += w[static_cast<std::size_t>(j)] * d[static_cast<std::size_t>(j)] * (1.0 + em1);
+            Tacc += w[static_cast<std::size_t>(j)] * dphi2(delta, x, em1);
+        }
+        if (T) {
+            if (jdead < F.n) {
+                // Σ_{j≥jdead} w_j·(1/λ_j − 1/(λ_j²Δ)) (λΔ ≥ 40: e^{−λΔ} negligible)
+                const double lJ = F.lam[static_cast<std::size_t>(jdead)];
+                const double s1 = theta ? F.st(1, jdead) : F.sp(1, jdead);
+                const double s2 = theta ? F.st(2, jdead) : F.sp(2, jdead);
+                Tacc += (s1 - s2 / (lJ * delta)) / lJ;
+            }
+            *T = Tacc;
+        }
+        return r;
+    }
+};
+
+class KernelCoupling final : public Coupling {
+public:
+    KernelCoupling(const model::Params& p, bool wear, const Kernel& k, const HeatCouplingKnobs& kn)
+        : h_(p.h_U), kw_(p.kw), wear_(wear), nodes_(kn.flux_nodes), K_(kn.predictor), qp_(k.qp), qt_(k.qt),
+          modes_(k.eigen_modes) {
+        std::vector<int> fast;
+        for (int j = 0; j < k.size(); ++j) {
+            if (k.lambda[static_cast<std::size_t>(j)] <= kn.ode_rate) {
+                slam_.push_back(k.lambda[static_cast<std::size_t>(j)]);
+                swp_.push_back(k.wp[static_cast<std::size_t>(j)]);
+                swt_.push_back(k.wt[static_cast<std::size_t>(j)]);
+            } else {
+                fast.push_back(j);
+            }
+        }
+        std::sort(fast.begin(), fast.end(), [&](int a, int b) { return k.lambda[static_cast<std::size_t>(a)] < k.lambda[static_cast<std::size_t>(b)]; });
+        for (int j : fast) {
+            F_.lam.push_back(k.lambda[static_cast<std::size_t>(j)]);
+            F_.wp.push_back(k.wp[static_cast<std::size_t>(j)]);
+            F_.wt.push_back(k.wt[static_cast<std::size_t>(j)]);
+        }
+        F_.build();
+        if (F_.n == 0) K_ = 0;  // no fast states: nothing to predict
+        for (int i = 0; i < K_; ++i) plam_[static_cast<std::size_t>(i)] = kProbeRate * (i + 1);
+        double lmax = 0.0;
+        for (double l : slam_) lmax = std::max(lmax, l);
+        for (int i = 0; i < K_; ++i) lmax = std::max(lmax, plam_[static_cast<std::size_t>(i)]);
+        max_step_ = lmax > 0.0 ? kn.stability / lmax : std::numeric_limits<double>::infinity();
+        a_.assign(static_cast<std::size_t>(F_.n), 0.0);
+        a_prev_ = a_;
+        work_.assign(static_cast<std::size_t>(kMaxDeg + 3), 0.0);
+        ns_ = static_cast<int>(slam_.size());
+        // Prefix power sums for the modes with λΔ < 1 (see in_step); only over λ ≤ 1e15 so that
+        // λ^19 stays finite.
+        jpow_ = F_.first_at_least(1e15);
+        const std::size_t st = static_cast<std::size_t>(jpow_ + 1);
+        Wp_.assign(kTerms * st, 0.0);
+        Wt_.assign(kTerms * st, 0.0);
+        Ap_.assign(kTerms * st, 0.0);
+        At_.assign(kTerms * st, 0.0);
+        for (int i = 0; i < kTerms; ++i) {
+            double a = 0.0, b = 0.0;
+            for (int J = 0; J < jpow_; ++J) {
+                const double li = std::pow(F_.lam[static_cast<std::size_t>(J)], i);
+                a += F_.wp[static_cast<std::size_t>(J)] * li;
+                b += F_.wt[static_cast<std::size_t>(J)] * li;
+                Wp_[static_cast<std::size_t>(i) * st + static_cast<std::size_t>(J + 1)] = a;
+                Wt_[static_cast<std::size_t>(i) * st + static_cast<std::size_t>(J + 1)] = b;
+            }
+        }
+    }
+
+    int size() const override { return ns_ + K_ + (wear_ ? 1 : 0); }
     void initial(double* z) const override { std::fill(z, z + size(), 0.0); }
 
     double contact(double t, const double* z, double g) const override {
-        double P0 = h_(t) - (wear_ ? z[slow_.size()] : 0.0), T = k_.qp;
-        for (std::size_t i = slow_.size(); i-- > 0;) P0 += k_.wp[slow_[i]] * z[i];
-        fast_part(t, k_.wp, P0, T);
+        double P0 = h_(t) - (wear_ ? z[ns_ + K_] : 0.0), T = qp_;
+        for (int i = ns_; i-- > 0;) P0 += swp_[static_cast<std::size_t>(i)] * z[i];
+        const bool at_start = !(t - t_cur_ > 0.0) && !in_post(t);
+        P0 += fast_part(t, z, false, T);
         double e = P0;
         if (P0 > 0.0) {
             const double d = 1.0 - T * g;
@@ -63,108 +326,300 @@ public:
             // model's ranges (T ≤ qp + Σ w/λ over the fast modes ≪ 1); keep e finite and large.
             e = d > 0.0 ? P0 / d : P0 / std::numeric_limits<double>::epsilon();
         }
-        if (t == t_cur_) Q0_ = g * std::max(e, 0.0);
+        if (at_start && t == t_cur_) Q0_ = g * std::max(e, 0.0);
         return e;
     }
 
     void rhs(double, const double* z, double g, double p, double s, double* dz) const override {
         const double Q = g * p;
-        for (std::size_t i = 0; i < slow_.size(); ++i) dz[i] = -k_.lambda[slow_[i]] * z[i] + Q;
-        if (wear_) dz[slow_.size()] = kw_ * s * p;  // Archard, eq. 12
+        for (int i = 0; i < ns_; ++i) dz[i] = -slam_[static_cast<std::size_t>(i)] * z[i] + Q;
+        for (int i = 0; i < K_; ++i) dz[ns_ + i] = -plam_[static_cast<std::size_t>(i)] * z[ns_ + i] + Q;
+        if (wear_) dz[ns_ + K_] = kw_ * s * p;  // Archard, eq. 12
     }
 
     double theta(double t, const double* z, double g, double p) const override {
         const double Q = g * p;
-        double th = k_.qt * Q;
-        for (std::size_t i = slow_.size(); i-- > 0;) th += k_.wt[slow_[i]] * z[i];
-        double T = 0.0;
-        fast_part(t, k_.wt, th, T);
+        double th = 0.0, T = qt_;
+        for (int i = ns_; i-- > 0;) th += swt_[static_cast<std::size_t>(i)] * z[i];
+        th += fast_part(t, z, true, T);
         return th + T * Q;
     }
 
-    double wear(const double* z) const override { return wear_ ? z[slow_.size()] : 0.0; }
+    double wear(const double* z) const override { return wear_ ? z[ns_ + K_] : 0.0; }
 
-    void accept_step(double t0, double t1, const std::function<double(double)>& Q, const double*) override {
+    void accept_step(double t0, double t1, const std::function<double(double)>& Q, const double* z1) override {
         const double h = t1 - t0;
         if (!(h > 0.0)) return;
         // Sample Q first: it calls contact(), which must still see the state at t0.
-        poly_ = heat::fit_step(Q, t0, h, nodes_);
-        const double Qend = Q(t1);
-        const double* c = poly_.c.data();
+        const heat::StepPoly poly = heat::fit_step(Q, t0, h, nodes_);
+        const int deg = nodes_ - 1;
+        // The step's exact flux polynomial for outputs on [t0, t1).
         a_prev_ = a_;
-        for (std::size_t i = 0; i < fast_.size(); ++i) {
-            const int j = fast_[i];
-            a_[i] = heat::advance_mode(a_[i], k_.lambda[j], h, c, nodes_, work_.data());
+        post_.build(F_, a_prev_, t0, h, deg, poly.c.data());
+        std::array<double, kMaxDeg + 1> D{};  // d^mQ̂/dσ^m at σ = 1
+        for (int m = 0; m <= deg; ++m) {
+            double s = 0.0;
+            for (int k = deg; k >= m; --k) s += poly.c[static_cast<std::size_t>(k)] * fact(k) / fact(k - m);
+            D[static_cast<std::size_t>(m)] = s;
         }
-        updates_ += static_cast<long>(fast_.size());
+        for (int j = 0; j < F_.n; ++j) {
+            const double lam = F_.lam[static_cast<std::size_t>(j)];
+            if (j < post_.jx) {
+                a_[static_cast<std::size_t>(j)] =
+                    heat::advance_mode(a_prev_[static_cast<std::size_t>(j)], lam, h, poly.c.data(), nodes_, work_.data());
+            } else {
+                const double u = 1.0 / (lam * h);
+                double s = 0.0;
+                for (int m = deg; m >= 0; --m) s = s * (-u) + D[static_cast<std::size_t>(m)];
+                const double x = lam * h;
+                const double E = x < 745.0 ? std::exp(-x) : 0.0;
+                a_[static_cast<std::size_t>(j)] = E * post_.d[static_cast<std::size_t>(j)] + s / lam;
+            }
+        }
+        updates_ += F_.n;
         t_prev_ = t0;
         t_cur_ = t1;
-        has_poly_ = true;
-        Q0_ = Qend;  // replaced by the post-event flux when the next step starts after an event
+        has_post_ = true;
+        sum_p_ = sum_t_ = 0.0;
+        for (int j = F_.n; j-- > 0;) {
+            sum_p_ += F_.wp[static_cast<std::size_t>(j)] * a_[static_cast<std::size_t>(j)];
+            sum_t_ += F_.wt[static_cast<std::size_t>(j)] * a_[static_cast<std::size_t>(j)];
+        }
+        for (int i = 0; i < K_; ++i) zp0_[static_cast<std::size_t>(i)] = z1[ns_ + i];
+        {
+            const std::size_t st = static_cast<std::size_t>(jpow_ + 1);
+            double ap[kTerms] = {}, at[kTerms] = {};
+            for (int J = 0; J < jpow_; ++J) {
+                const double l = F_.lam[static_cast<std::size_t>(J)], a = a_[static_cast<std::size_t>(J)];
+                double vp = F_.wp[static_cast<std::size_t>(J)] * a, vt = F_.wt[static_cast<std::size_t>(J)] * a;
+                for (int i = 0; i < kTerms; ++i, vp *= l, vt *= l) {
+                    ap[i] += vp;
+                    at[i] += vt;
+                    Ap_[static_cast<std::size_t>(i) * st + static_cast<std::size_t>(J + 1)] = ap[i];
+                    At_[static_cast<std::size_t>(i) * st + static_cast<std::size_t>(J + 1)] = at[i];
+                }
+            }
+        }
+        Q0_ = D[0];  // replaced by the post-event flux when the next step starts after an event
     }
 
     double max_step() const override { return max_step_; }
     std::vector<double> breakpoints() const override { return h_.breakpoints(); }
-    int modes() const override { return k_.eigen_modes; }
+    int modes() const override { return modes_; }
     long work() const override { return updates_; }
 
 private:
-    // Adds the fast states' in-step approximation at t to `acc` (weights w), and the coefficient of
-    // the current flux Q(t) to `T`.
-    void fast_part(double t, const std::vector<double>& w, double& acc, double& T) const {
-        if (has_poly_ && t >= t_prev_ && t < t_cur_) {
+    static constexpr int kMaxProbes = 4;
+    static constexpr int kTerms = 19;  // Taylor terms for λΔ < 1: 1/19! ≈ 8e-18
+    // Probe i decays at rate (i + 1)·kProbeRate: bounded states (|y| ≤ max Q/ρ), distinct over a step.
+    static constexpr double kProbeRate = 0.5;
+
+    bool in_post(double t) const { return has_post_ && t >= t_prev_ && t < t_cur_; }
+
+    // Fast states' contribution at t to p (theta = false) or θ(1, ·), adding the coefficient of
+    // the current flux Q(t) to T. z: the coupling's ODE states at t (for the probes).
+    double fast_part(double t, const double* z, bool theta, double& T) const {
+        if (F_.n == 0) return 0.0;
+        if (in_post(t)) {
             // Within the last accepted step (outputs evaluated after accept_step): exact.
             const double dd = t - t_prev_;
-            poly_.rescale(dd, q_.data());
-            for (std::size_t i = fast_.size(); i-- > 0;) {
-                const int j = fast_[i];
-                acc += w[j] * heat::advance_mode(a_prev_[i], k_.lambda[j], dd, q_.data(), nodes_, work_.data());
-            }
-            return;
+            if (!(dd > 0.0)) return theta ? post_.sum_t0 : post_.sum_p0;
+            return post_.eval(F_, a_prev_, theta, dd, nullptr, work_.data());
         }
         const double d = t - t_cur_;
-        if (!(d > 0.0)) {  // at (or, for a rejected sub-step query, before) the step start
-            for (std::size_t i = fast_.size(); i-- > 0;) acc += w[fast_[i]] * a_[i];
-            return;
+        if (!(d > 0.0)) return theta ? sum_t_ : sum_p_;  // at (or before) the step start
+        return in_step(d, z, theta, T);
+    }
+
+    // In-step value at Δ = t − t_cur_ > 0. The flux on (0, Δ) is modelled in σ = u/Δ as
+    //     Q̂(σ) = Q0·(1 − σ) + Q1·σ + σ(1 − σ)·Σ_{k<K} b_k σ^k,
+    // with Q1 = Q(t) the current flux (unknown until p is solved: everything is linear in it) and
+    // the b_k fixed by the K probe moments ∫₀^Δ e^{−ρ_i(Δ−u)}·Q(u) du, which the RK integrates
+    // (probe states y_i' = −ρ_i·y_i + Q) to its own order. The fast states' response to the
+    // polynomial Q̂ is exact: a_j(Δ) = e^{−λ_jΔ}a_j(0) + Δ·Σ_k ĉ_k·k!·φ_{k+1}(−λ_jΔ), ĉ the
+    // monomial coefficients of Q̂; for λ_jΔ ≥ 40 the φ's are their algebraic asymptotics, summed
+    // with the suffix sums of w/λ^m.
+    double in_step(double delta, const double* z, bool theta, double& T) const {
+        // Probe moments lose relative precision ε/(ρΔ) to cancellation (y − e^{−ρΔ}y0), and the
+        // K×K system is conditioned like (ρΔ)^{1−K}: at small Δ use fewer of them. The higher
+        // terms they would add are O(Q^{(K+2)}Δ^{K+2}) there anyway.
+        static constexpr double kMinDelta[kMaxProbes] = {0.0, 1e-5, 1e-3, 1e-2};
+        int K = 0;
+        while (K < K_ && delta >= kMinDelta[K]) ++K;
+        const int nb = K + 2;  // basis functions: 1 − σ, σ, σ^{k+1}(1 − σ)
+        const int deg = K + 1;
+        // Monomial coefficients of the basis (row b, column power).
+        std::array<std::array<double, kMaxProbes + 3>, kMaxProbes + 2> B{};
+        B[0][0] = 1.0;
+        B[0][1] = -1.0;
+        B[1][1] = 1.0;
+        for (int k = 0; k < K; ++k) {
+            B[static_cast<std::size_t>(2 + k)][static_cast<std::size_t>(k + 1)] = 1.0;
+            B[static_cast<std::size_t>(2 + k)][static_cast<std::size_t>(k + 2)] = -1.0;
         }
-        for (std::size_t i = fast_.size(); i-- > 0;) {
-            const int j = fast_[i];
-            const double x = k_.lambda[j] * d;
-            double E, p1, p2;
-            if (x > 40.0) {  // e^{−x} below round-off relative to φ1
-                E = 0.0;
-                p1 = 1.0 / x;
-                p2 = (1.0 - p1) / x;
-            } else {
-                E = std::exp(-x);
-                p1 = -std::expm1(-x) / x;
-                p2 = x > 1e-3 ? (1.0 - p1) / x : 0.5 - x / 6.0 + x * x / 24.0;
+        // ĉ = c0 + c1·Q1 (monomials in σ).
+        std::array<double, kMaxProbes + 3> c0{}, c1{};
+        for (int i = 0; i <= deg; ++i) {
+            c0[static_cast<std::size_t>(i)] = Q0_ * B[0][static_cast<std::size_t>(i)];
+            c1[static_cast<std::size_t>(i)] = B[1][static_cast<std::size_t>(i)];
+        }
+        if (K > 0) {
+            // Moments of the basis: ∫₀¹ e^{−x(1−σ)} σ^k dσ = k!·φ_{k+1}(−x), x = ρ_iΔ.
+            std::array<std::array<double, kMaxProbes + 2>, kMaxProbes> A{};
+            std::array<double, kMaxProbes> r0{}, r1{};
+            double ph[kMaxDeg + 3];
+            for (int i = 0; i < K; ++i) {
+                const double x = plam_[static_cast<std::size_t>(i)] * delta;
+                phi_small(x, deg + 1, ph);
+                double mb[kMaxProbes + 2];
+                for (int b = 0; b < nb; ++b) {
+                    double s = 0.0;
+                    for (int k = 0; k <= deg; ++k) s += B[static_cast<std::size_t>(b)][static_cast<std::size_t>(k)] * fact(k) * ph[k + 1];
+                    mb[b] = s;
+                }
+                const double y = z[ns_ + i], y0 = zp0_[static_cast<std::size_t>(i)];
+                const double m = (y - ph[0] * y0) / delta;  // (1/Δ)∫₀^Δ e^{−ρ(Δ−u)}Q du
+                for (int k = 0; k < K; ++k) A[static_cast<std::size_t>(i)][static_cast<std::size_t>(k)] = mb[2 + k];
+                r0[static_cast<std::size_t>(i)] = m - Q0_ * mb[0];
+                r1[static_cast<std::size_t>(i)] = -mb[1];
             }
-            acc += w[j] * (E * a_[i] + d * (p1 - p2) * Q0_);
-            T += w[j] * d * p2;
+            // Solve A·b = r (K ≤ 4; Gaussian elimination with partial pivoting).
+            int piv[kMaxProbes];
+            for (int i = 0; i < K; ++i) piv[i] = i;
+            for (int col = 0; col < K; ++col) {
+                int best = col;
+                for (int i = col + 1; i < K; ++i)
+                    if (std::fabs(A[static_cast<std::size_t>(piv[i])][static_cast<std::size_t>(col)]) >
+                        std::fabs(A[static_cast<std::size_t>(piv[best])][static_cast<std::size_t>(col)]))
+                        best = i;
+                std::swap(piv[col], piv[best]);
+                const auto pc = static_cast<std::size_t>(piv[col]);
+                const double dg = A[pc][static_cast<std::size_t>(col)];
+                if (dg == 0.0) break;  // degenerate (Δ → 0): keep the linear interpolant
+                for (int i = col + 1; i < K; ++i) {
+                    const auto pi = static_cast<std::size_t>(piv[i]);
+                    const double f = A[pi][static_cast<std::size_t>(col)] / dg;
+                    for (int k = col; k < K; ++k) A[pi][static_cast<std::size_t>(k)] -= f * A[pc][static_cast<std::size_t>(k)];
+                    r0[pi] -= f * r0[pc];
+                    r1[pi] -= f * r1[pc];
+                }
+            }
+            std::array<double, kMaxProbes> b0{}, b1{};
+            bool ok = true;
+            for (int col = K; col-- > 0;) {
+                const auto pc = static_cast<std::size_t>(piv[col]);
+                double s0 = r0[pc], s1 = r1[pc];
+                for (int k = col + 1; k < K; ++k) {
+                    s0 -= A[pc][static_cast<std::size_t>(k)] * b0[static_cast<std::size_t>(k)];
+                    s1 -= A[pc][static_cast<std::size_t>(k)] * b1[static_cast<std::size_t>(k)];
+                }
+                const double dg = A[pc][static_cast<std::size_t>(col)];
+                if (dg == 0.0 || !std::isfinite(s0 / dg) || !std::isfinite(s1 / dg)) {
+                    ok = false;
+                    break;
+                }
+                b0[static_cast<std::size_t>(col)] = s0 / dg;
+                b1[static_cast<std::size_t>(col)] = s1 / dg;
+            }
+            if (ok)
+                for (int k = 0; k < K; ++k)
+                    for (int i = 0; i <= deg; ++i) {
+                        const double bk = B[static_cast<std::size_t>(2 + k)][static_cast<std::size_t>(i)];
+                        c0[static_cast<std::size_t>(i)] += b0[static_cast<std::size_t>(k)] * bk;
+                        c1[static_cast<std::size_t>(i)] += b1[static_cast<std::size_t>(k)] * bk;
+                    }
         }
+        // Kernel sums over the fast modes: Σ w e^{−λΔ} a0 and Bk = Σ w·k!·φ_{k+1}(−λΔ).
+        const std::vector<double>& w = theta ? F_.wt : F_.wp;
+        std::array<double, kMaxProbes + 3> Bk{};
+        double Afree = 0.0, ph[kMaxDeg + 3];
+        const int jdead = F_.first_at_least(kDead / delta);
+        // Modes with λΔ < 1 by their Taylor series in Δ over prefix power sums (kTerms terms:
+        // (λΔ)^i/i! < 1e-17 beyond), instead of one exponential each:
+        //   Σ w·a·e^{−λΔ} = Σ_i (−Δ)^i/i!·Σ w·a·λ^i,  Σ w·k!φ_{k+1}(−λΔ) = Σ_i (−Δ)^i·k!/(i+k+1)!·Σ w·λ^i.
+        const int j1 = std::min(jpow_, F_.first_at_least(1.0 / delta));
+        if (j1 > 0) {
+            const std::size_t st = static_cast<std::size_t>(jpow_ + 1), J = static_cast<std::size_t>(j1);
+            const std::vector<double>& Wv = theta ? Wt_ : Wp_;
+            const std::vector<double>& Av = theta ? At_ : Ap_;
+            double di = 1.0;  // (−Δ)^i
+            for (int i = 0; i < kTerms; ++i, di *= -delta) {
+                const double Wi = Wv[static_cast<std::size_t>(i) * st + J];
+                Afree += di * kInvFact[static_cast<std::size_t>(i)] * Av[static_cast<std::size_t>(i) * st + J];
+                for (int k = 0; k <= deg; ++k)
+                    Bk[static_cast<std::size_t>(k)] += di * fact(k) * kInvFact[static_cast<std::size_t>(i + k + 1)] * Wi;
+            }
+        }
+        for (int j = j1; j < jdead; ++j) {
+            const double x = F_.lam[static_cast<std::size_t>(j)] * delta;
+            phi_small(x, deg + 1, ph);
+            const double wj = w[static_cast<std::size_t>(j)];
+            Afree += wj * ph[0] * a_[static_cast<std::size_t>(j)];
+            for (int k = 0; k <= deg; ++k) Bk[static_cast<std::size_t>(k)] += wj * fact(k) * ph[k + 1];
+        }
+        if (jdead < F_.n) {
+            // e^{−x} ≈ 0: k!·φ_{k+1}(−x) = Σ_{i≤k} (−1)^{k−i}·(k!/i!)·x^{i−k−1}.
+            const double lJ = F_.lam[static_cast<std::size_t>(jdead)], r = 1.0 / (lJ * delta);
+            double rS[kMaxProbes + 4];  // r^m·Ŝ_m, m = 1..deg+1
+            double rm = 1.0;
+            for (int m = 1; m <= deg + 1; ++m) {
+                rm *= r;
+                rS[m] = rm * (theta ? F_.st(m, jdead) : F_.sp(m, jdead));
+            }
+            for (int k = 0; k <= deg; ++k) {
+                double s = 0.0;
+                for (int i = 0; i <= k; ++i) s += ((k - i) % 2 ? -1.0 : 1.0) * fact(k) * kInvFact[static_cast<std::size_t>(i)] * rS[k + 1 - i];
+                Bk[static_cast<std::size_t>(k)] += s;  // Σ w/(λΔ)^m = r^m·Ŝ_m
+            }
+        }
+        double F0 = 0.0, F1 = 0.0;
+        for (int k = 0; k <= deg; ++k) {
+            F0 += c0[static_cast<std::size_t>(k)] * Bk[static_cast<std::size_t>(k)];
+            F1 += c1[static_cast<std::size_t>(k)] * Bk[static_cast<std::size_t>(k)];
+        }
+        T += delta * F1;
+        return Afree + delta * F0;
     }
 
     model::LoadHistory h_;
     double kw_;
     bool wear_;
-    int nodes_;
-    Kernel k_;
-    std::vector<int> slow_, fast_;
+    int nodes_, K_;
+    double qp_, qt_;
+    int modes_;
+    int ns_ = 0;
+    std::vector<double> slam_, swp_, swt_;  // RK states (slow modes)
+    std::array<double, kMaxProbes> plam_{}, zp0_{};  // probe rates, probe states at t_cur_
+    FastModes F_;
     double max_step_ = 0.0;
     std::vector<double> a_, a_prev_;  // fast states at t_cur_ and t_prev_
+    double sum_p_ = 0.0, sum_t_ = 0.0;  // Σ w·a at t_cur_
     double t_cur_ = 0.0, t_prev_ = 0.0;
-    mutable double Q0_ = 0.0;  // flux at the current step's start (see the top of the file)
-    heat::StepPoly poly_;
-    bool has_poly_ = false;
+    bool has_post_ = false;
+    StepCache post_;
+    mutable double Q0_ = 0.0;  // flux at the current step's start (post-event after an event)
+    int jpow_ = 0;                         // prefix power sums over the fast modes j < jpow_
+    std::vector<double> Wp_, Wt_, Ap_, At_;  // Σ_{j<J} w·λ^i and Σ_{j<J} w·a·λ^i (row i, column J)
     long updates_ = 0;
-    mutable std::vector<double> work_, q_;
+    mutable std::vector<double> work_;
 };
 
 }  // namespace
 
+HeatCouplingKnobs knobs(const SolverOptions& o) {
+    HeatCouplingKnobs k;
+    k.ode_rate = o.heat_ode_rate;
+    k.stability = o.heat_stability;
+    k.flux_nodes = o.heat_flux_nodes;
+    k.predictor = o.heat_predictor;
+    k.tail_tmin = o.tail_tmin;
+    k.tail_ratio = o.tail_ratio;
+    k.tail_nodes = o.tail_nodes;
+    return k;
+}
+
 std::unique_ptr<Coupling> make_heat_coupling(const model::Params& p, const model::Effects& e, const SolverOptions& o) {
-    return make_heat_coupling(p, e, o, HeatCouplingKnobs{});
+    return make_heat_coupling(p, e, o, knobs(o));
 }
 
 std::unique_ptr<Coupling> make_heat_coupling(const model::Params& p, const model::Effects& e, const SolverOptions& o,
@@ -195,13 +650,15 @@ std::unique_ptr<Coupling> make_heat_coupling(const model::Params& p, const model
         case HeatMethod::Direct:
             return make_direct_coupling(p, e, o);  // heat_direct.cpp: O(N²) product integration
     }
-    return std::make_unique<KernelCoupling>(p, e.wear, std::move(k), kn);
+    return std::make_unique<KernelCoupling>(p, e.wear, k, kn);
 }
 
 void validate(const HeatCouplingKnobs& kn) {
     if (!(kn.ode_rate > 0.0)) throw ConfigError("solver.heat_ode_rate", format_number(kn.ode_rate), "> 0");
     if (kn.flux_nodes < 2 || kn.flux_nodes > 20)
         throw ConfigError("solver.heat_flux_nodes", std::to_string(kn.flux_nodes), "2 <= heat_flux_nodes <= 20");
+    if (kn.predictor < 0 || kn.predictor > 4)
+        throw ConfigError("solver.heat_predictor", std::to_string(kn.predictor), "0 <= heat_predictor <= 4");
     if (!(kn.stability > 0.0) || kn.stability > 6.0)
         throw ConfigError("solver.heat_stability", format_number(kn.stability), "0 < heat_stability <= 6");
     if (!(kn.tail_tmin > 0.0) || kn.tail_tmin > 1.0)

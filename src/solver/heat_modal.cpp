@@ -77,16 +77,23 @@ void StepPoly::rescale(double delta, double* out) const {
 StepPoly fit_step(const std::function<double(double)>& f, double t0, double h, int nodes) {
     if (nodes < 1) throw std::invalid_argument("fit_step: nodes must be >= 1");
     const int N = nodes;
-    std::vector<double> fv(static_cast<std::size_t>(N)), xi(static_cast<std::size_t>(N));
-    for (int j = 0; j < N; ++j) {
-        xi[j] = std::cos(M_PI * (j + 0.5) / N);
-        fv[j] = f(t0 + 0.5 * h * (xi[j] + 1.0));
+    // cos(πk(j + ½)/N) for this N, computed once per thread (fit_step runs once per RK step).
+    thread_local int tab_n = 0;
+    thread_local std::vector<double> tab;
+    if (tab_n != N) {
+        tab.assign(static_cast<std::size_t>((N + 1) * N), 0.0);  // rows 0..N−1: DCT; row N: nodes
+        for (int j = 0; j < N; ++j) tab[static_cast<std::size_t>(N * N + j)] = std::cos(M_PI * (j + 0.5) / N);
+        for (int k = 0; k < N; ++k)
+            for (int j = 0; j < N; ++j) tab[static_cast<std::size_t>(k * N + j)] = std::cos(M_PI * k * (j + 0.5) / N);
+        tab_n = N;
     }
+    std::vector<double> fv(static_cast<std::size_t>(N));
+    for (int j = 0; j < N; ++j) fv[j] = f(t0 + 0.5 * h * (tab[static_cast<std::size_t>(N * N + j)] + 1.0));
     // Chebyshev coefficients (discrete cosine transform at first-kind points).
     std::vector<double> ck(static_cast<std::size_t>(N), 0.0);
     for (int k = 0; k < N; ++k) {
         double s = 0.0;
-        for (int j = 0; j < N; ++j) s += fv[j] * std::cos(M_PI * k * (j + 0.5) / N);
+        for (int j = 0; j < N; ++j) s += fv[j] * tab[static_cast<std::size_t>(k * N + j)];
         ck[k] = (k == 0 ? 1.0 : 2.0) * s / N;
     }
     // Σ c_k T_k(2σ − 1) as monomials in σ: T_{k+1} = 2(2σ − 1)T_k − T_{k−1}.

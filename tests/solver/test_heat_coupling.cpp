@@ -267,6 +267,13 @@ TEST_CASE("heat coupling: options out of range are ConfigErrors naming the key",
     HeatCouplingKnobs k;
     k.flux_nodes = 1;
     CHECK_THROWS_WITH(make_heat_coupling(p, e, o, k), Catch::Contains("solver.heat_flux_nodes"));
-    o.heat = HeatMethod::Direct;
-    CHECK_THROWS_AS(make_heat_coupling(p, e, o), ConfigError);
+    k = HeatCouplingKnobs{};
+    k.predictor = 5;
+    CHECK_THROWS_WITH(make_heat_coupling(p, e, o, k), Catch::Contains("solver.heat_predictor"));
+    k = HeatCouplingKnobs{};
+    k.stability = 7.0;
+    CHECK_THROWS_WITH(make_heat_coupling(p, e, o, k), Catch::Contains("solver.heat_stability"));
+    // The scene's knobs reach the coupling: SolverOptions carries them.
+    o.heat_predictor = -1;
+    CHECK_THROWS_WITH(make_heat_coupling(p, e, o), Catch::Contains("solver.heat_predictor"));
 }

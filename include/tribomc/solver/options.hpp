@@ -37,6 +37,18 @@ struct SolverOptions {
     int modes = 60;
     HeatTail tail = HeatTail::Memory;
     int pde_points = 48;
+    /// Secondary heat knobs (issue 3; heat_coupling.hpp explains each): kernel states with rate
+    /// λ ≤ heat_ode_rate are RK states, faster ones are advanced exactly outside the ODE; the RK
+    /// step is kept ≤ heat_stability/λ_max of the RK states; Chebyshev points per step for the
+    /// flux polynomial of the exact update; probe moments of the in-step flux model of the fast
+    /// states; memory-tail resolution (shortest time after a flux jump) and quadrature.
+    double heat_ode_rate = 3.0;
+    double heat_stability = 3.0;
+    int heat_flux_nodes = 12;
+    int heat_predictor = 2;
+    double tail_tmin = 1e-9;
+    double tail_ratio = 2.0;
+    int tail_nodes = 6;
     /// Direct method (solver.heat = "direct"): step of the uniform history grid of the O(N²)
     /// product integration of eqs. 22–23 (its accuracy knob; error ~ step², cost ~ (horizon/step)²).
     double direct_step = 0.01;
