@@ -1,0 +1,129 @@
+// Hard cases of the heated solver through solver::solve (issue 3 item 6). Each: status ok, finite
+// series, p ≥ 0, θ ≥ 0 (Q ≥ 0), u^w non-decreasing, and the modal and PDE methods agreeing to
+// ≤ 1e-6 (MODEL.md's norm) in p and θ(1,·) on the output grid at default settings.
+// The 10^4 horizon is tagged [long].
+#include <catch2/catch.hpp>
+#include <cmath>
+#include <string>
+
+#include "test_heat_cases.hpp"
+
+using namespace tribomc;
+using namespace heat_cases;
+
+namespace {
+
+struct Pair {
+    solver::SampleResult modal, pde;
+};
+
+Pair both(solver::Problem pr, int pde_points = 48, double tol = 1e-6) {
+    pr.solver.heat = solver::HeatMethod::Modal;
+    Pair r{solver::solve(pr), {}};
+    pr.solver.heat = solver::HeatMethod::PDE;
+    pr.solver.pde_points = pde_points;
+    r.pde = solver::solve(pr);
+    INFO("modal: " << r.modal.reason << "; pde: " << r.pde.reason);
+    REQUIRE(r.modal.ok());
+    REQUIRE(r.pde.ok());
+    CHECK(invariants(r.modal) == "");
+    CHECK(invariants(r.pde) == "");
+    const double ep = norm(r.modal.series.p, r.pde.series.p), et = norm(r.modal.series.theta, r.pde.series.theta);
+    INFO("p error " << ep << ", theta error " << et << ", steps " << r.modal.work.steps << " / " << r.pde.work.steps
+                    << ", events " << r.modal.events.size() << " / " << r.pde.events.size());
+    CHECK(ep <= tol);
+    CHECK(et <= tol);
+    CHECK(r.modal.events.size() == r.pde.events.size());
+    return r;
+}
+
+solver::Problem short_fig3(double horizon) {
+    auto pr = fig3();
+    pr.solver.horizon = horizon;
+    pr.outputs.grid_stop = horizon;
+    pr.outputs.grid_points = 401;
+    return pr;
+}
+
+}  // namespace
+
+TEST_CASE("heat hard: Biot numbers 1e-3 and 1e3", "[heat][hard]") {
+    auto lo = short_fig3(10.0);
+    lo.params.Bi = 1e-3;
+    lo.params.gamma1 = 0.02;  // an almost insulated shaft: heat accumulates (p grows ~e^{2γ1·ḡ·τ})
+    const auto a = both(lo);
+    CHECK(a.modal.scalars.p_final > 1.3);
+    auto hi = short_fig3(10.0);
+    hi.params.Bi = 1e3;  // the surface stays near the ambient: θ small, p close to h_U
+    const auto b = both(hi);
+    CHECK(b.modal.scalars.theta_max < 0.05);
+    CHECK(b.modal.scalars.p_max > 1.0);
+}
+
+TEST_CASE("heat hard: thermal time scales omega_t = 1e-3 and 10", "[heat][hard]") {
+    auto slow = short_fig3(10.0);
+    slow.params.omega_t = 1e-3;
+    slow.params.gamma1 = 0.2e-2;  // same steady ratio γ1/(ω̃·Bi) as Figure 3 would need τ ~ 10^4
+    // The thermal layer is thin (√(ω̃τ) ≲ 0.1): the PDE method's default 48 points leave θ off by
+    // 4e-5 (measured against 200 modes at rtol 1e-12), 96 points by 6e-9; the modal default by 1.5e-7.
+    const auto a = both(slow, 96);
+    CHECK(a.modal.scalars.p_max > 1.0);
+    auto fast = short_fig3(10.0);
+    fast.params.omega_t = 10.0;  // no mode is slow enough to be an RK state: all exact, quasi-static
+    fast.params.gamma1 = 2.0;    // steady p ≈ 1/(1 − γ1·g/(ω̃·Bi)) ≈ 1.05–1.1
+    const auto b = both(fast);
+    CHECK(b.modal.scalars.p_max > 1.05);
+}
+
+TEST_CASE("heat hard: heat during a long stick phase and the rest at the stop that follows", "[heat][hard]") {
+    auto pr = short_fig3(30.0);
+    pr.params.omega1 = 1.0;
+    pr.params.k = 0.9;
+    const auto r = both(pr);
+    CHECK(has_event(r.modal, solver::EventKind::StickBegin));
+    CHECK(r.modal.scalars.stick_fraction > 0.05);
+    // During stick g = 0: no heating, the shaft cools and p relaxes towards h_U.
+}
+
+TEST_CASE("heat hard: heat during chatter and rest at the stop (impacts while the flux jumps)", "[heat][hard]") {
+    auto pr = short_fig3(30.0);
+    pr.params.k = 0.3;  // rebounds die out: chatter at +1, then rest with sliding speed omega1
+    const auto r = both(pr);
+    CHECK(has_event(r.modal, solver::EventKind::RestBegin));
+    CHECK(r.modal.scalars.rest_fraction > 0.5);
+    // At rest Q = Ψ(0)·ω1·p with constant g = 2.5: p → 1/(1 − γ1·g/(ω̃·Bi)) = 2.
+    CHECK(r.modal.scalars.p_final > 1.8);
+    CHECK(r.modal.scalars.p_final < 2.0);
+}
+
+TEST_CASE("heat hard: contact loss and regain under a load table that unloads and reloads", "[heat][hard]") {
+    auto pr = short_fig3(16.0);
+    pr.params.h_U.kind = model::LoadHistory::Kind::Table;
+    pr.params.h_U.times = {0.0, 5.0, 6.0, 10.0, 11.0};
+    pr.params.h_U.values = {1.0, 1.0, -1.5, -1.5, 1.0};
+    const auto r = both(pr);
+    CHECK(has_event(r.modal, solver::EventKind::ContactLost));
+    CHECK(has_event(r.modal, solver::EventKind::ContactRegained));
+    CHECK(has_event(r.pde, solver::EventKind::ContactLost));
+    CHECK(has_event(r.pde, solver::EventKind::ContactRegained));
+    // While open p = 0 exactly.
+    bool zero_seen = false;
+    for (double p : r.modal.series.p) zero_seen = zero_seen || p == 0.0;
+    CHECK(zero_seen);
+}
+
+TEST_CASE("heat hard: gamma1 large enough that p doubles", "[heat][hard]") {
+    auto pr = short_fig3(20.0);
+    pr.params.gamma1 = 0.25;
+    const auto r = both(pr);
+    CHECK(r.modal.scalars.p_max > 2.0);
+}
+
+TEST_CASE("heat hard: horizon tau = 1e4", "[heat][hard][long]") {
+    auto pr = fig3();
+    pr.solver.horizon = 1e4;
+    pr.outputs.grid_stop = 1e4;
+    pr.outputs.grid_points = 1001;
+    const auto r = both(pr);
+    CHECK(r.modal.scalars.p_final > 1.0);
+}
