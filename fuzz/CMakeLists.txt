@@ -4,7 +4,7 @@
 #
 # Everything parse_scene() reaches is compiled here from source with
 # -fsanitize=fuzzer-no-link,address,undefined so that libFuzzer sees its coverage: the model, uq,
-# solver (result.cpp only, see below) and io rooms (io without the HDF5 helpers h5*.cpp), and
+# solver (result.cpp only, see below) and io rooms (io without the files that use HDF5), and
 # toml++ header-only (TOML_HEADER_ONLY=1, not the Debian shared library) so that the TOML parser
 # itself is instrumented. fmt and GSL stay the system's (uninstrumented) libraries.
 cmake_minimum_required(VERSION 3.20)
@@ -35,7 +35,7 @@ set(_san -fsanitize=address,undefined -fno-sanitize=unreachable -fno-sanitize-re
 add_compile_options(-fsanitize=fuzzer-no-link ${_san} -Wall -Wextra -Wno-unused-parameter)
 add_compile_definitions(TOML_HEADER_ONLY=1 TOML_SHARED_LIB=0)
 
-# Sources: the model, uq and io rooms (io without h5*.cpp) and, of the solver room, only
+# Sources: the model, uq and io rooms and, of the solver room, only
 # result.cpp (scalar names) — the linker map shows parse_scene() and uq::Design reach nothing
 # else of the solver, and compiling the solver with ASan costs minutes on 2 cores. If a link
 # error names a solver symbol one day, add its file here.
@@ -44,7 +44,14 @@ foreach(room model uq io)
   file(GLOB _s CONFIGURE_DEPENDS ${TRIBOMC_ROOT}/src/${room}/*.cpp)
   list(APPEND _srcs ${_s})
 endforeach()
-list(FILTER _srcs EXCLUDE REGEX "/src/io/h5[^/]*\\.cpp$")
+# Leave out every file that uses HDF5 or MPI (h5.cpp, h5_read.cpp, physical_h5.cpp, ...):
+# parse_scene() needs none of them, and the fuzz build links neither library.
+foreach(_f ${_srcs})
+  file(STRINGS ${_f} _io REGEX "#include.*(hdf5|mpi\\.h|h5[_a-z]*\\.hpp)")
+  if(_io)
+    list(REMOVE_ITEM _srcs ${_f})
+  endif()
+endforeach()
 # Static archive: the linker takes only the objects parse_scene() and the target reach.
 add_library(tribomc_fuzzlib STATIC ${_srcs})
 target_include_directories(tribomc_fuzzlib PUBLIC ${TRIBOMC_ROOT}/include ${TRIBOMC_ROOT}/src

@@ -13,7 +13,8 @@ root=$(cd "$(dirname "$0")/.." && pwd)
 build=${ASAN_BUILD:-$root/build-asan}
 jobs=${JOBS:-2}
 t0=$(date +%s)
-cmake -S "$root" -B "$build" -DTRIBOMC_SANITIZE=ON -DTRIBOMC_BENCHMARKS=OFF -DTRIBOMC_WERROR=ON \
+# No -Werror here: the main CI build enforces it; this build is about run-time findings.
+cmake -S "$root" -B "$build" -DTRIBOMC_SANITIZE=ON -DTRIBOMC_BENCHMARKS=OFF \
       -DCMAKE_BUILD_TYPE=RelWithDebInfo >/dev/null
 cmake --build "$build" -j"$jobs"
 t1=$(date +%s)

@@ -8,6 +8,8 @@ add_executable(fuzz_scene_replay ${CMAKE_SOURCE_DIR}/fuzz/scene_fuzz.cpp ${CMAKE
 target_link_libraries(fuzz_scene_replay PRIVATE tribomc_io)
 add_test(NAME "hardening: the saved fuzz corpus replays through parse_scene with every property holding"
          COMMAND fuzz_scene_replay ${CMAKE_SOURCE_DIR}/fuzz/corpus ${CMAKE_CURRENT_SOURCE_DIR}/regressions)
+set_tests_properties("hardening: the saved fuzz corpus replays through parse_scene with every property holding"
+                     PROPERTIES LABELS "hardening;io" TIMEOUT 300)
 
 set(_py /usr/bin/python3)
 foreach(group check solve run estimate summary)
