@@ -3,6 +3,7 @@
 // subcommand works without mpirun; `tribomc run` started without mpirun is a 1-rank MPI program.
 #include <mpi.h>
 
+#include <cstdint>
 #include <cstdio>
 #include <memory>
 
@@ -55,6 +56,10 @@ tribomc::cli::Registrar reg(30, [](CLI::App& app) {
         ->check(CLI::Range(1, 1 << 30));
     sub->add_option("--min-chunk", o->chunks.min_chunk, "Smallest chunk (raise it for very cheap samples on many ranks)")
         ->check(CLI::Range(1, 1 << 30));
+    sub->add_option("--events-cap", o->events_cap,
+                    "With outputs.events: events stored per sample (the first ones; the rest are counted in "
+                    "/events/dropped). Default 1000; a resumed run must use the file's cap")
+        ->check(CLI::Range(std::int64_t{0}, std::int64_t{1} << 40));
     sub->callback([o] { tribomc::cli::set_exit_code(run_command(*o)); });
 });
 

@@ -71,6 +71,12 @@ void create_result_file(const std::string& path, const Layout& L, const FileMeta
                 io::create_dataset(f, "series/" + name, H5T_IEEE_F64LE, {N, T}, &kNaN,
                                    {std::min<hsize_t>(kSeriesChunkRows, std::max<hsize_t>(N, 1)), T});
         }
+        if (L.events) {
+            // Only the group and its cap while running: the flat arrays are sized and written in
+            // the final phase from the staging files (events.hpp).
+            Handle g = io::create_group(f, "events");
+            io::write_attr(g, "cap", L.events_cap);
+        }
         check(H5Fflush(f, H5F_SCOPE_GLOBAL), "H5Fflush");
     }
     if (std::rename(tmp.c_str(), path.c_str()) != 0)
@@ -87,6 +93,13 @@ Layout read_layout(hid_t f) {
     if (io::exists(f, "series/tau")) {
         L.series_tau = io::read_doubles(f, "series/tau");
         L.series = io::read_strings(f, "run/series");
+    }
+    if (io::exists(f, "events")) {
+        Handle g = io::open_group(f, "events");
+        if (io::has_attr(g, "cap")) {
+            L.events = true;
+            L.events_cap = io::read_attr_int(g, "cap");
+        }
     }
     return L;
 }

@@ -9,11 +9,13 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <memory>
 #include <sstream>
 #include <stdexcept>
 #include <thread>
 
 #include "tribomc/ensemble/accumulators.hpp"
+#include "tribomc/ensemble/events.hpp"
 #include "tribomc/ensemble/postpass.hpp"
 #include "tribomc/ensemble/result_file.hpp"
 #include "tribomc/ensemble/sampler.hpp"
@@ -132,6 +134,8 @@ public:
     const std::vector<std::string>& outputs() const { return outputs_; }
     const std::vector<std::string>& series() const { return series_; }
     const std::vector<double>& grid() const { return grid_; }
+    /// The event log of the last sample evaluated (empty unless outputs.events is on).
+    const std::vector<solver::Event>& events() const { return events_; }
 
     /// Returns true when the sample failed.
     bool operator()(const double* x, RowBlock& b, std::int64_t j, int rank) {
@@ -144,6 +148,7 @@ public:
         }
         const std::size_t jj = static_cast<std::size_t>(j);
         bool failed = false;
+        events_.clear();
         if (test_model_) {
             std::vector<double> xs;
             for (int p : test_pos_) xs.push_back(x[p]);
@@ -176,6 +181,7 @@ public:
                 const std::vector<double>* v = r.series.get(series_[s]);
                 if (v && v->size() == T) std::copy(v->begin(), v->end(), b.series[s].begin() + static_cast<long>(jj * T));
             }
+            events_ = std::move(r.events);
         }
         b.seconds[jj] = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
         return failed;
@@ -186,13 +192,14 @@ private:
     std::vector<std::string> inputs_, outputs_, series_;
     std::vector<double> grid_;
     std::vector<int> test_pos_;
+    std::vector<solver::Event> events_;
     bool test_model_ = false;
     double slow_seconds_ = 0;
 };
 
 bool same_layout(const Layout& a, const Layout& b) {
     return a.n == b.n && a.inputs == b.inputs && a.scalars == b.scalars && a.series == b.series &&
-           a.series_tau == b.series_tau;
+           a.series_tau == b.series_tau && a.events == b.events;
 }
 
 void print_progress(std::int64_t done, std::int64_t total, std::int64_t failed, double elapsed) {
@@ -208,8 +215,22 @@ void print_progress(std::int64_t done, std::int64_t total, std::int64_t failed, 
 /// Rank 0, serial, after every rank closed the parallel file: reasons, /summary, attributes.
 void finish_file(const std::string& out, const Layout& L, const Accumulators& acc,
                  const std::vector<SummaryEntry>& post, bool test_model, double level, int n_ranks,
-                 double wall_this_run) {
+                 double wall_this_run, RunReport& rep) {
     io::Handle f = io::open_file(out, true);
+    // /events from the staging files. A complete file whose staging is gone (resumed after it
+    // finished) keeps the /events it has.
+    if (L.events) {
+        const double t0 = MPI_Wtime();
+        const std::string dir = events_staging_dir(out);
+        const bool was_complete = io::read_attr_int(f, "complete") != 0;
+        if (std::filesystem::is_directory(dir) || !was_complete || !io::exists(f, "events/offsets")) {
+            const StagedIndex idx = scan_staging(dir, L.n);
+            const EventsWritten w = assemble_events(f, idx, L.events_cap);
+            rep.events_stored = w.events;
+            rep.events_dropped = w.dropped;
+        }
+        rep.events_seconds = MPI_Wtime() - t0;
+    }
     // /samples/reason (vlen) from the staging column, in blocks.
     {
         io::Handle staged = io::open_dataset(f, "run/reason_text");
@@ -241,6 +262,14 @@ void finish_file(const std::string& out, const Layout& L, const Accumulators& ac
         s.d = {v};
         e.push_back(std::move(s));
     };
+    // Members by name, not aggregate braces: SummaryEntry grows fields (strings) over time.
+    auto vec = [&](const std::string& p, std::vector<double> d, std::vector<hsize_t> shape = {}) {
+        SummaryEntry s;
+        s.path = p;
+        s.shape = std::move(shape);
+        s.d = std::move(d);
+        e.push_back(std::move(s));
+    };
     auto iscalar = [&](const std::string& p, std::int64_t v) {
         SummaryEntry s;
         s.path = p;
@@ -255,7 +284,7 @@ void finish_file(const std::string& out, const Layout& L, const Accumulators& ac
         scalar(base + "mean", m.count > 0 ? m.mean : NAN);
         scalar(base + "std", m.stddev());
         const uq::Interval ci = uq::mean_ci(m, level);
-        e.push_back({base + "mean_ci", {}, {ci.lo, ci.hi}, {}, false});
+        vec(base + "mean_ci", {ci.lo, ci.hi});
         iscalar(base + "n_valid", static_cast<std::int64_t>(m.count));
     }
     if (!test_model) {
@@ -269,9 +298,13 @@ void finish_file(const std::string& out, const Layout& L, const Accumulators& ac
             pci.push_back(ci.hi);
         }
         io::write_strings(f, "summary/orbit/classes", names);
-        e.push_back({"summary/orbit/counts", {}, {}, acc.classes.counts, true});
-        e.push_back({"summary/orbit/probability", {}, prob, {}, false});
-        e.push_back({"summary/orbit/probability_ci", {static_cast<hsize_t>(kClasses), 2}, pci, {}, false});
+        SummaryEntry counts;
+        counts.path = "summary/orbit/counts";
+        counts.i = acc.classes.counts;
+        counts.is_int = true;
+        e.push_back(std::move(counts));
+        vec("summary/orbit/probability", prob);
+        vec("summary/orbit/probability_ci", pci, {static_cast<hsize_t>(kClasses), 2});
         for (int k = 0; k < kClasses; ++k) {
             if (k == static_cast<int>(solver::OrbitClass::failed) || acc.classes.counts[static_cast<std::size_t>(k)] == 0)
                 continue;
@@ -329,6 +362,8 @@ RunReport run_ensemble(MPI_Comm comm, const RunOptions& o) {
         L.series = eval.series();
         L.series_tau = eval.grid();
     }
+    L.events = scene.problem.outputs.events;
+    L.events_cap = o.events_cap;
     FileMeta meta;
     meta.scene = scene.text;
     meta.seed = static_cast<std::int64_t>(scene.design.seed);
@@ -340,6 +375,7 @@ RunReport run_ensemble(MPI_Comm comm, const RunOptions& o) {
     // 2. The file (rank 0): create it, or check and scan it for --resume.
     IntervalSet todo;
     std::int64_t resumed = 0;
+    int run_id = 0;  // this run's number on the file's event staging directory
     if (rank == 0) {
         try {
             namespace fs = std::filesystem;
@@ -351,7 +387,7 @@ RunReport run_ensemble(MPI_Comm comm, const RunOptions& o) {
             if (exists && o.resume) {
                 if (!io::is_hdf5(rep.out))
                     throw ConfigError("--out", rep.out, "a result file of tribomc run", "not an HDF5 file");
-                io::Handle f = io::open_file(rep.out, false);
+                io::Handle f = io::open_file(rep.out, L.events);
                 if (!io::has_attr(f, "scene") || !io::has_attr(f, "seed") || !io::exists(f, "run/scalars"))
                     throw ConfigError("--out", rep.out, "a result file of tribomc run", "no scene attribute");
                 const FileInfo info = read_file_info(f);
@@ -361,10 +397,38 @@ RunReport run_ensemble(MPI_Comm comm, const RunOptions& o) {
                 if (info.meta.seed != meta.seed)
                     throw ConfigError("--resume", rep.out, "a file made with the same design.seed",
                                       "seed " + std::to_string(info.meta.seed) + " in the file");
-                if (!same_layout(read_layout(f), L))
+                const Layout FL = read_layout(f);
+                if (!same_layout(FL, L))
                     throw ConfigError("--resume", rep.out, "a file with this scene's inputs and outputs",
                                       "different datasets");
+                if (L.events && FL.events_cap != L.events_cap)
+                    throw ConfigError("--events-cap", std::to_string(L.events_cap),
+                                      "the cap the file was started with, " + std::to_string(FL.events_cap),
+                                      "a resumed run must store events the same way");
                 io::Handle st = io::open_dataset(f, "samples/status");
+                if (L.events && !info.complete) {
+                    // A row counts as done only with its event log staged: rows whose record is
+                    // torn or lost are reset to "not yet run" and computed again.
+                    const StagedIndex idx = scan_staging(events_staging_dir(rep.out), L.n);
+                    std::vector<std::int8_t> sb(static_cast<std::size_t>(std::min(kReadBlock, std::max<std::int64_t>(L.n, 1))));
+                    std::int64_t reset = 0;
+                    for (std::int64_t r = 0; r < L.n; r += kReadBlock) {
+                        const std::int64_t n = std::min(kReadBlock, L.n - r);
+                        io::read_rows(st, H5T_NATIVE_INT8, r, n, sb.data());
+                        const auto miss = missing_event_rows(idx, sb.data(), r, n);
+                        if (miss.empty()) continue;
+                        for (std::int64_t i : miss) sb[static_cast<std::size_t>(i - r)] = -1;
+                        io::write_rows(st, H5T_NATIVE_INT8, r, n, sb.data());
+                        reset += static_cast<std::int64_t>(miss.size());
+                    }
+                    if (reset > 0) {
+                        io::check(H5Fflush(f, H5F_SCOPE_GLOBAL), "H5Fflush");
+                        if (!o.quiet)
+                            std::fprintf(stderr, "tribomc run: %lld finished row%s without a staged event log (%lld torn bytes): computing %s again\n",
+                                         static_cast<long long>(reset), reset == 1 ? "" : "s",
+                                         static_cast<long long>(idx.torn_bytes), reset == 1 ? "it" : "them");
+                    }
+                }
                 std::vector<std::int8_t> buf(static_cast<std::size_t>(std::min(kReadBlock, std::max<std::int64_t>(L.n, 1))));
                 for (std::int64_t r = 0; r < L.n; r += kReadBlock) {
                     const std::int64_t n = std::min(kReadBlock, L.n - r);
@@ -374,8 +438,14 @@ RunReport run_ensemble(MPI_Comm comm, const RunOptions& o) {
                 resumed = L.n - todo.count();
             } else {
                 if (exists) fs::remove(rep.out);
+                // Staging files of an earlier file of this name belong to no file now.
+                fs::remove_all(events_staging_dir(rep.out));
                 create_result_file(rep.out, L, meta);
                 todo = IntervalSet::range(L.n);
+            }
+            if (L.events) {
+                fs::create_directories(events_staging_dir(rep.out));
+                run_id = next_run_id(events_staging_dir(rep.out));
             }
         } catch (const ConfigError& e) {
             err.capture(e);
@@ -385,6 +455,7 @@ RunReport run_ensemble(MPI_Comm comm, const RunOptions& o) {
     }
     err.share(comm);
     MPI_Bcast(&resumed, 1, MPI_INT64_T, 0, comm);
+    MPI_Bcast(&run_id, 1, MPI_INT, 0, comm);
     rep.resumed = resumed;
     const std::int64_t to_do = L.n - resumed;
 
@@ -392,6 +463,7 @@ RunReport run_ensemble(MPI_Comm comm, const RunOptions& o) {
     Accumulators acc(static_cast<int>(L.scalars.size()), kClasses);
     const int nS = static_cast<int>(L.scalars.size());
     double compute_seconds = 0, io_seconds = 0, comm_seconds = 0;
+    std::int64_t staged_bytes = 0;  // event staging bytes this rank wrote
     std::int64_t failed_rows = 0;  // every failed row (also those that do not count for /summary)
     SchedulerStats sstats;
     {
@@ -416,6 +488,21 @@ RunReport run_ensemble(MPI_Comm comm, const RunOptions& o) {
             }
         }
         MPI_Barrier(comm);
+
+        // Event logs: this rank's staging file (created by every rank before the first chunk;
+        // a failure here is collective, so no rank is left waiting for chunks).
+        std::unique_ptr<EventStager> stager;
+        if (L.events) {
+            SetupError serr;
+            try {
+                stager = std::make_unique<EventStager>(events_staging_dir(rep.out), run_id, rank, L.events_cap);
+            } catch (const std::exception& e) {
+                serr.capture(e);
+            }
+            int bad = serr.kind, any = 0;
+            MPI_Allreduce(&bad, &any, 1, MPI_INT, MPI_MAX, comm);
+            if (any) throw std::runtime_error(serr.kind ? serr.detail : "event staging failed on another rank");
+        }
 
         Scheduler sched(comm, todo, o.chunks);
         const double t_rows = steady_seconds();
@@ -448,6 +535,7 @@ RunReport run_ensemble(MPI_Comm comm, const RunOptions& o) {
                 for (std::int64_t j = 0; j < n; ++j) {
                     sampler.row(b0 + j, block.inputs.data() + j * L.d());
                     const bool failed = eval(block.inputs.data() + j * L.d(), block, j, rank);
+                    if (stager) stager->add(b0 + j, eval.events());
                     block.count = j + 1;
                     if (failed) ++failed_rows;
                     if (sampler.counts_for_summary(b0 + j)) {
@@ -463,13 +551,16 @@ RunReport run_ensemble(MPI_Comm comm, const RunOptions& o) {
                 failed_since += std::count(block.status.begin(), block.status.begin() + block.count, std::int8_t{1});
                 compute_seconds += MPI_Wtime() - tc;
                 seconds_since += MPI_Wtime() - tc;
+                // The block's event logs reach the kernel before its rows' status does.
+                if (stager) stager->flush();
                 pf.write(block);
             }
         }
         sched.finish();
         sstats = sched.stats();
         comm_seconds += sstats.wait_seconds;
-        io_seconds = pf.write_seconds();
+        io_seconds = pf.write_seconds() + (stager ? stager->write_seconds() : 0.0);
+        if (stager) staged_bytes = stager->bytes_written();
         pf.close();
     }
     const double rss_rows = peak_rss_mb();
@@ -487,6 +578,7 @@ RunReport run_ensemble(MPI_Comm comm, const RunOptions& o) {
     std::int64_t mine[2] = {sstats.samples, sstats.chunks};
     std::vector<std::int64_t> all(static_cast<std::size_t>(2 * size));
     MPI_Gather(mine, 2, MPI_INT64_T, all.data(), 2, MPI_INT64_T, 0, comm);
+    MPI_Reduce(&staged_bytes, &rep.events_staged_bytes, 1, MPI_INT64_T, MPI_SUM, 0, comm);
 
     // 4. Post-pass: scalar columns and series shared out round-robin; entries gathered to rank 0.
     const double t_post = MPI_Wtime();
@@ -534,7 +626,9 @@ RunReport run_ensemble(MPI_Comm comm, const RunOptions& o) {
                 auto es = unpack(part);
                 post.insert(post.end(), es.begin(), es.end());
             }
-            finish_file(rep.out, L, acc, post, test_model, po.level, size, MPI_Wtime() - t_start);
+            finish_file(rep.out, L, acc, post, test_model, po.level, size, MPI_Wtime() - t_start, rep);
+            // The file is complete: its staging files are no longer needed.
+            if (L.events) std::filesystem::remove_all(events_staging_dir(rep.out));
         } catch (const std::exception& e) {
             err.capture(e);
         }
@@ -574,6 +668,11 @@ RunReport run_ensemble(MPI_Comm comm, const RunOptions& o) {
                      "post-pass %.3g s; peak RSS per rank %.1f MB (rows), %.1f MB (after post-pass)\n",
                      rep.compute_seconds, rep.io_seconds, rep.io_seconds * pct, rep.comm_seconds,
                      rep.comm_seconds * pct, rep.postpass_seconds, rep.rss_rows_mb, rep.rss_final_mb);
+        if (L.events)
+            std::fprintf(stderr, "tribomc run: events: %lld stored, %lld dropped (cap %lld per sample); %.3g MB staged this run; assembled in %.3g s\n",
+                         static_cast<long long>(rep.events_stored), static_cast<long long>(rep.events_dropped),
+                         static_cast<long long>(L.events_cap), static_cast<double>(rep.events_staged_bytes) / 1e6,
+                         rep.events_seconds);
     }
     return rep;
 }

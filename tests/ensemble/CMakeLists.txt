@@ -30,6 +30,30 @@ add_test(NAME "ensemble: a 2-rank run killed with SIGKILL resumes to a bit-ident
 set_tests_properties("ensemble: identical /inputs and /samples on 1, 2 and 3 ranks"
                      "ensemble: a 2-rank run killed with SIGKILL resumes to a bit-identical file"
                      PROPERTIES ENVIRONMENT "${TRIBOMC_TEST_ENV}" TIMEOUT 120)
+# The same with per-sample event logs (/events): a small cap so some logs are cut and counted.
+add_test(NAME "ensemble: identical /events on 1, 2 and 3 ranks (outputs.events on, cap 25)"
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/repro.sh $<TARGET_FILE:tribomc>
+                 ${CMAKE_CURRENT_SOURCE_DIR}/scenes/repro.toml ${CMAKE_CURRENT_BINARY_DIR}/repro_events
+                 --set outputs.events=true --events-cap 25)
+add_test(NAME "ensemble: a run with events killed with SIGKILL, its staging cut, resumes to a bit-identical file"
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/kill_resume.sh $<TARGET_FILE:tribomc>
+                 ${CMAKE_CURRENT_SOURCE_DIR}/scenes/kill.toml ${CMAKE_CURRENT_BINARY_DIR}/kill_events 0.8
+                 --set outputs.events=true)
+# Replay (`tribomc solve FILE.h5 --sample I --json`) against the file: closed-form mechanics, and
+# the default scene's heat and wear on the RK path (fewer samples).
+add_test(NAME "ensemble: solve --sample replays three rows bit for bit with their /events (mechanics)"
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/replay.py $<TARGET_FILE:tribomc>
+                 ${CMAKE_CURRENT_SOURCE_DIR}/scenes/repro.toml ${CMAKE_CURRENT_BINARY_DIR}/replay mech
+                 --events-cap 40)
+add_test(NAME "ensemble: solve --sample replays three rows bit for bit with their /events (heat and wear)"
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/replay.py $<TARGET_FILE:tribomc>
+                 ${CMAKE_SOURCE_DIR}/ensembles/default.toml ${CMAKE_CURRENT_BINARY_DIR}/replay heat
+                 --set design.samples=24)
+set_tests_properties("ensemble: identical /events on 1, 2 and 3 ranks (outputs.events on, cap 25)"
+                     "ensemble: a run with events killed with SIGKILL, its staging cut, resumes to a bit-identical file"
+                     "ensemble: solve --sample replays three rows bit for bit with their /events (mechanics)"
+                     "ensemble: solve --sample replays three rows bit for bit with their /events (heat and wear)"
+                     PROPERTIES ENVIRONMENT "${TRIBOMC_TEST_ENV}" TIMEOUT 120)
 add_test(NAME "ensemble: failed samples are stored with reasons, counted as failed, exit 3"
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/failures.sh $<TARGET_FILE:tribomc>
                  ${CMAKE_CURRENT_SOURCE_DIR}/scenes/repro.toml ${CMAKE_CURRENT_BINARY_DIR}/failures)

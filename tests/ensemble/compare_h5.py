@@ -1,9 +1,10 @@
 #!/usr/bin/python3
-"""Compare the /inputs and /samples groups of two tribomc result files bit for bit.
+"""Compare the /inputs, /samples and (where either file has it) /events groups of two tribomc
+result files bit for bit.
 
 usage: compare_h5.py A.h5 B.h5 [--expect-complete]
-Exit 0 when every dataset under /inputs and /samples has the same shape, type and bytes (NaN
-compared by bit pattern), 1 otherwise (the differing datasets are listed)."""
+Exit 0 when every dataset under those groups has the same shape, type and bytes (NaN compared by
+bit pattern) and /events has the same attributes, 1 otherwise (the differences are listed)."""
 import sys
 
 import h5py
@@ -33,7 +34,15 @@ def main(argv):
             for f, p in ((a, a_path), (b, b_path)):
                 if int(f.attrs["complete"]) != 1:
                     bad.append(f"{p}: complete = {int(f.attrs['complete'])}")
-        for group in ("inputs", "samples"):
+        groups = ["inputs", "samples"]
+        if "events" in a or "events" in b:
+            groups.append("events")
+            if "events" not in a or "events" not in b:
+                bad.append("events: only in one file")
+                groups.pop()
+            elif dict(a["events"].attrs) != dict(b["events"].attrs):
+                bad.append(f"events: attributes {dict(a['events'].attrs)} vs {dict(b['events'].attrs)}")
+        for group in groups:
             da, db = datasets(a, group), datasets(b, group)
             if sorted(da) != sorted(db):
                 bad.append(f"{group}: members differ: {sorted(da)} vs {sorted(db)}")
@@ -46,8 +55,9 @@ def main(argv):
                     bad.append(f"{name}: values differ")
         n = a["samples/status"].shape[0]
         st = a["samples/status"][()]
-        print(f"compared {a_path} and {b_path}: {n} rows, {int((st == 0).sum())} ok, "
-              f"{int((st == 1).sum())} failed, {int((st < 0).sum())} not run")
+        print(f"compared {a_path} and {b_path} ({', '.join('/' + g for g in groups)}): {n} rows, "
+              f"{int((st == 0).sum())} ok, {int((st == 1).sum())} failed, {int((st < 0).sum())} not run"
+              + (f", {int(a['events/offsets'][-1])} events" if "events" in groups and "offsets" in a["events"] else ""))
     for line in bad:
         print("DIFF:", line)
     print("identical" if not bad else "DIFFERENT")

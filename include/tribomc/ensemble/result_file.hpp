@@ -11,7 +11,8 @@
 //     Each chunk's rows reach the operating system with pwrite when the chunk ends (this survives a
 //     killed process; H5Fflush/MPI_File_sync are collective and so cannot be called per chunk).
 //  3. finish (rank 0 alone, serial, after every rank closed the parallel file): /samples/reason as
-//     variable-length strings, /summary, root attributes complete, n_ranks, wall_seconds.
+//     variable-length strings, /events (from the ranks' staging files, events.hpp), /summary, root
+//     attributes complete, n_ranks, wall_seconds.
 //
 // Why reasons go through a staging dataset: HDF5 1.10 refuses to write variable-length data through
 // an MPI-IO file driver ("Parallel IO does not support writing VL datatypes yet"), collective or not.
@@ -40,6 +41,10 @@ struct Layout {
     std::vector<std::string> scalars;    // /samples/<scalar> columns, in order
     std::vector<double> series_tau;      // /series/tau (empty: no series)
     std::vector<std::string> series;     // /series/<name>, N × T
+    /// outputs.events: per-sample event logs, staged during the run and assembled into /events
+    /// at the end (events.hpp); events_cap is the per-sample cap on stored events.
+    bool events = false;
+    std::int64_t events_cap = 0;
     std::int64_t d() const { return static_cast<std::int64_t>(inputs.size()); }
     std::int64_t T() const { return static_cast<std::int64_t>(series_tau.size()); }
 };

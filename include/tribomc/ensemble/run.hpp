@@ -16,6 +16,7 @@
 #include <string>
 #include <vector>
 
+#include "tribomc/ensemble/events.hpp"
 #include "tribomc/ensemble/scheduler.hpp"
 
 namespace tribomc::ensemble {
@@ -35,6 +36,9 @@ struct RunOptions {
     /// Seconds between progress lines (rank 0, stderr).
     double progress_interval = 1.0;
     ChunkPolicy chunks;
+    /// --events-cap: events stored per sample when outputs.events is on (the first ones; the rest
+    /// are counted in /events/dropped). A resumed run must use the cap the file was started with.
+    std::int64_t events_cap = kDefaultEventsCap;
 };
 
 /// What a run did (significant on rank 0; the per-rank vectors are gathered there).
@@ -52,6 +56,10 @@ struct RunReport {
     double rss_rows_mb = 0.0;      // max over ranks of the peak RSS at the end of the row phase
     double rss_final_mb = 0.0;     // max over ranks of the peak RSS after the post-pass
     std::vector<std::int64_t> rank_samples, rank_chunks;
+    /// outputs.events: bytes of staging records written by this run (all ranks), events stored in
+    /// /events and dropped by the cap (whole file), seconds to assemble /events (rank 0).
+    std::int64_t events_staged_bytes = 0, events_stored = 0, events_dropped = 0;
+    double events_seconds = 0.0;
     int exit_code = 0;             // 0, or 3 when some samples failed
 };
 
