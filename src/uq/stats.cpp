@@ -116,8 +116,11 @@ Interval wilson_interval(std::int64_t successes, std::int64_t n, double level) {
     const double z2n = z * z / nn;
     const double centre = (p + 0.5 * z2n) / (1.0 + z2n);
     const double half = z / (1.0 + z2n) * std::sqrt(p * (1.0 - p) / nn + 0.25 * z2n / nn);
-    // Clamp the rounding at p̂ = 0 or 1, where the exact bound is 0 or 1.
-    return {std::max(0.0, centre - half), std::min(1.0, centre + half)};
+    // At p̂ = 0 (p̂ = 1) the lower (upper) bound is exactly 0 (1): centre and half are then equal
+    // in exact arithmetic, but their rounded difference is not (1.08e-19 for 0 of 2000 at 95 %).
+    const double lo = successes == 0 ? 0.0 : std::max(0.0, centre - half);
+    const double hi = successes == n ? 1.0 : std::min(1.0, centre + half);
+    return {lo, hi};
 }
 
 void ClassCounts::add(int k) {

@@ -184,6 +184,27 @@ TEST_CASE("Wilson interval for 8 of 10 at 95 % is [0.4902, 0.9433]", "[stats][wi
     CHECK_THAT(w.hi, WithinAbs(0.9433178485456248, 1e-12));
 }
 
+TEST_CASE("Wilson interval bounds are exactly 0 at no successes and exactly 1 at all, for every n", "[stats][wilson]") {
+    // centre − half at p̂ = 0 rounds to ±1e-19 for some n (1.08e-19 at 0 of 2000 before the fix).
+    int n_checked = 0;
+    for (std::int64_t n = 1; n <= 5000; n += (n < 100 ? 1 : 37)) {
+        for (double level : {0.9, 0.95, 0.99}) {
+            const Interval z = wilson_interval(0, n, level);
+            const Interval a = wilson_interval(n, n, level);
+            REQUIRE(z.lo == 0.0);
+            REQUIRE(a.hi == 1.0);
+            // the other bound is the mirror image, and the interval is not degenerate
+            REQUIRE(z.hi == Approx(1.0 - a.lo).epsilon(1e-12));
+            REQUIRE(z.hi > 0.0);
+            ++n_checked;
+        }
+    }
+    CHECK(n_checked == 3 * 232);
+    CHECK(wilson_interval(0, 2000, 0.95).lo == 0.0);
+    // one success: strictly inside (0, 1)
+    CHECK(wilson_interval(1, 2000, 0.95).lo > 0.0);
+}
+
 TEST_CASE("Wilson interval at the edges stays in [0, 1] and is not degenerate", "[stats][wilson]") {
     const Interval w0 = wilson_interval(0, 20, 0.95);
     CHECK(w0.lo == 0.0);
