@@ -467,7 +467,10 @@ Scene parse_table(const toml::table& root, const std::string& origin) {
         std::sort(s.uncertain.begin(), s.uncertain.end(), [&](const auto& a, const auto& b) {
             return std::find(allowed.begin(), allowed.end(), a.name) < std::find(allowed.begin(), allowed.end(), b.name);
         });
-        if (!s.physical) check_uncertain_support(s);  // with [physical]: finish_physical checks the mapped corners
+        if (!s.physical) {  // with [physical], finish_physical checks the mapped corners
+            finish_physical(s, root);  // here: rejects a physical input without [physical]
+            check_uncertain_support(s);
+        }
     }
     finish_physical(s, root);
 
