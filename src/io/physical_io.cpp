@@ -287,9 +287,12 @@ std::string physical_effective_toml(const Scene& s) {
     const model::Params& q = s.problem.params;
     out += "# eq. 15 gives (in place of these [model] keys):\n#  ";
     std::size_t col = 3;
-    for (const auto& n : model::derived_params(ph)) {
+    const auto derived = model::derived_params(ph);
+    for (std::size_t i = 0; i < derived.size(); ++i) {
+        const std::string& n = derived[i];
         std::string item = n == "h_U" ? "h_U = " + q.h_U.describe() : n + " = " + sig(model::get_param(q, n));
         if (param_varies(s, n)) item += " (varies)";
+        if (i + 1 < derived.size()) item += ",";
         if (col + item.size() > 96) {
             out += "\n#  ";
             col = 3;
@@ -301,7 +304,9 @@ std::string physical_effective_toml(const Scene& s) {
     const model::Scales sc = model::scales(ph);
     col = 9;
     for (const auto& e : kScales) {
-        const std::string item = fmt::format("{} = {} {}", e.name, sig(sc.*(e.member)), e.unit);
+        std::string item = fmt::format("{} = {}", e.name, sig(sc.*(e.member)));
+        if (std::string(e.unit) != "1") item += std::string(" ") + e.unit;
+        if (&e != &kScales[std::size(kScales) - 1]) item += ",";
         if (col + item.size() > 96) {
             out += "\n#  ";
             col = 3;
