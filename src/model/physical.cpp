@@ -63,7 +63,7 @@ const std::vector<PhysicalKey>& key_table() {
          &Physical::alpha_T, positive("alpha_T")},
         {"eta", "1", "η", "heat", "share of the frictional heat that does not enter the shaft (eq. 9: (1 - eta))",
          &Physical::eta, make(0.0, false, 1.0, false, "0 <= eta <= 1")},
-        {"K_w", "1/Pa", "K^w", "wear", "Archard wear constant: wear depth rate = K_w*|Vr|*P (eq. 12; m^2/N)",
+        {"K_w", "1/Pa", "K^w", "wear", "Archard wear constant: wear depth rate = K_w*abs(Vr)*P (eq. 12; m^2/N)",
          &Physical::K_w, nonneg("K_w")},
         {"phi2_0", "rad", "φ₂(0)", "initial", "initial bush angle phi2(0), -Delta_phi <= phi2_0 <= Delta_phi (eq. 4)",
          &Physical::phi2_0, finite()},
