@@ -39,9 +39,29 @@ struct Summary {
         std::string output;
         std::vector<std::string> names;
         std::vector<std::pair<std::string, std::vector<double>>> columns;  // S1, ST, mu_star, prcc, …
-        std::vector<std::int64_t> ranking;
+        std::vector<std::pair<std::string, std::vector<double>>> cis;      // S1_ci, ST_ci (d × 2)
+        std::vector<std::int64_t> ranking, negative_significant;
+        std::string ranking_method;
+        std::vector<std::string> undefined;
+        std::int64_t sobol_n_used = -1, sobol_n_dropped = -1;
+        const std::vector<double>* ci(const std::string& name) const {
+            for (const auto& c : cis)
+                if (c.first == name) return &c.second;
+            return nullptr;
+        }
     };
     std::vector<Sens> sens;
+    // /regime: the inputs, the classes, and how many cells each class wins.
+    std::vector<std::string> regime_inputs, regime_classes;
+    std::vector<std::int64_t> regime_most_likely;
+    std::int64_t regime_nx = 0, regime_ny = 0;
+    // /convergence (stop-on-target runs).
+    std::vector<double> conv_n, conv_width, conv_wall;
+    std::string conv_output, conv_stop;
+    double conv_target = NAN;
+    // /bifurcation
+    std::string bif_input, bif_source;
+    std::int64_t bif_samples = 0, bif_points = 0;
 };
 
 double read_one(hid_t f, const std::string& p) {
@@ -113,14 +133,45 @@ Summary load(const std::string& path) {
             if (io::exists(f, b + "names")) z.names = io::read_strings(f, b + "names");
             for (const char* m : {"S1", "ST", "mu_star", "sigma", "spearman", "prcc"})
                 if (io::exists(f, b + m)) z.columns.emplace_back(m, io::read_doubles(f, b + m));
+            for (const char* m : {"S1_ci", "ST_ci"})
+                if (io::exists(f, b + m)) z.cis.emplace_back(m, io::read_doubles(f, b + m));
             if (io::exists(f, b + "ranking")) z.ranking = io::read_int64s(f, b + "ranking");
+            if (io::exists(f, b + "ranking_method")) z.ranking_method = io::read_strings(f, b + "ranking_method").at(0);
+            if (io::exists(f, b + "negative_significant"))
+                z.negative_significant = io::read_int64s(f, b + "negative_significant");
+            if (io::exists(f, b + "undefined")) z.undefined = io::read_strings(f, b + "undefined");
+            if (io::exists(f, b + "sobol_n_used")) z.sobol_n_used = io::read_int64s(f, b + "sobol_n_used").at(0);
+            if (io::exists(f, b + "sobol_n_dropped")) z.sobol_n_dropped = io::read_int64s(f, b + "sobol_n_dropped").at(0);
             s.sens.push_back(std::move(z));
         }
+    }
+    if (io::exists(f, "regime/most_likely")) {
+        s.regime_inputs = io::read_strings(f, "regime/inputs");
+        s.regime_classes = io::read_strings(f, "regime/classes");
+        s.regime_most_likely = io::read_int64s(f, "regime/most_likely");
+        Handle ds = io::open_dataset(f, "regime/most_likely");
+        const auto d = io::dims(ds);
+        if (d.size() == 2) s.regime_nx = static_cast<std::int64_t>(d[0]), s.regime_ny = static_cast<std::int64_t>(d[1]);
+    }
+    if (io::exists(f, "convergence/n")) {
+        s.conv_n = io::read_doubles(f, "convergence/n");
+        s.conv_width = io::read_doubles(f, "convergence/ci_width");
+        s.conv_wall = io::read_doubles(f, "convergence/wall_seconds");
+        if (io::exists(f, "convergence/output")) s.conv_output = io::read_strings(f, "convergence/output").at(0);
+        if (io::exists(f, "convergence/stop")) s.conv_stop = io::read_strings(f, "convergence/stop").at(0);
+        s.conv_target = read_one(f, "convergence/target");
+    }
+    if (io::exists(f, "bifurcation/input")) {
+        s.bif_input = io::read_strings(f, "bifurcation/input").at(0);
+        s.bif_source = io::read_strings(f, "bifurcation/source").at(0);
+        s.bif_samples = static_cast<std::int64_t>(io::read_int64s(f, "bifurcation/orbit").size());
+        s.bif_points = static_cast<std::int64_t>(io::read_doubles(f, "bifurcation/v_impact").size());
     }
     return s;
 }
 
 std::string num(double x) { return std::isfinite(x) ? fmt::format("{:.6g}", x) : std::string("-"); }
+std::string num4(double x) { return std::isfinite(x) ? fmt::format("{:.4g}", x) : std::string("-"); }
 
 double quantile_at(const ScalarSummary& x, double level) {
     for (std::size_t k = 0; k < x.levels.size() && k < x.quantiles.size(); ++k)
@@ -153,20 +204,67 @@ void print_tables(const Summary& s) {
         fmt::print("\n");
     }
     for (const auto& z : s.sens) {
-        fmt::print("sensitivity of {} (most influential first)\n", z.output);
-        std::string head = fmt::format("  {:<10}", "input");
-        for (const auto& c : z.columns) head += fmt::format(" {:>10}", c.first);
+        if (z.columns.empty()) {  // nothing defined, e.g. a constant output
+            fmt::print("sensitivity of {}: not defined ({})\n\n", z.output,
+                       z.undefined.empty() ? std::string("no estimates stored") : z.undefined.front());
+            continue;
+        }
+        fmt::print("sensitivity of {} (most influential first{})\n", z.output,
+                   z.ranking_method.empty() ? std::string() : ", ranked by " + z.ranking_method);
+        if (z.sobol_n_used >= 0)
+            fmt::print("  Sobol: {} base indices used, {} dropped (a failed sample among their rows)\n", z.sobol_n_used,
+                       z.sobol_n_dropped);
+        std::string head = fmt::format("  {:>4} {:<10}", "rank", "input");
+        for (const auto& c : z.columns) {
+            head += fmt::format(" {:>10}", c.first);
+            if (z.ci(c.first + "_ci")) head += fmt::format(" {:>21}", c.first + " 95% CI");
+        }
         fmt::print("{}\n", head);
         std::vector<std::int64_t> order = z.ranking;
         if (order.empty())
             for (std::size_t j = 0; j < z.names.size(); ++j) order.push_back(static_cast<std::int64_t>(j));
+        int place = 0;
         for (std::int64_t j : order) {
             if (j < 0 || static_cast<std::size_t>(j) >= z.names.size()) continue;
-            std::string line = fmt::format("  {:<10}", z.names[static_cast<std::size_t>(j)]);
-            for (const auto& c : z.columns)
-                line += fmt::format(" {:>10}", num(static_cast<std::size_t>(j) < c.second.size() ? c.second[static_cast<std::size_t>(j)] : NAN));
+            const std::size_t u = static_cast<std::size_t>(j);
+            std::string line = fmt::format("  {:>4} {:<10}", ++place, z.names[u]);
+            for (const auto& c : z.columns) {
+                line += fmt::format(" {:>10}", num4(u < c.second.size() ? c.second[u] : NAN));
+                if (const auto* ci = z.ci(c.first + "_ci"))
+                    line += fmt::format(" {:>21}", 2 * u + 1 < ci->size() ? "[" + fmt::format("{:.4f}", (*ci)[2 * u]) + ", " +
+                                                                               fmt::format("{:.4f}", (*ci)[2 * u + 1]) + "]"
+                                                                         : std::string("-"));
+            }
+            if (u < z.negative_significant.size() && z.negative_significant[u]) line += "  (S1 significantly negative)";
             fmt::print("{}\n", line);
         }
+        for (const auto& why : z.undefined) fmt::print("  not stored: {}\n", why);
+        fmt::print("\n");
+    }
+    if (!s.regime_most_likely.empty()) {
+        fmt::print("regime map over {} x {} ({} x {} bins): cells where each class is the most likely\n",
+                   s.regime_inputs.at(0), s.regime_inputs.at(1), s.regime_nx, s.regime_ny);
+        std::vector<std::int64_t> wins(s.regime_classes.size(), 0);
+        std::int64_t empty = 0;
+        for (auto c : s.regime_most_likely) {
+            if (c >= 0 && static_cast<std::size_t>(c) < wins.size()) ++wins[static_cast<std::size_t>(c)];
+            else ++empty;
+        }
+        for (std::size_t k = 0; k < wins.size(); ++k)
+            if (wins[k] > 0) fmt::print("  {:<16} {:>6} cells\n", s.regime_classes[k], wins[k]);
+        if (empty > 0) fmt::print("  {:<16} {:>6} cells\n", "(empty)", empty);
+        fmt::print("\n");
+    }
+    if (!s.bif_input.empty())
+        fmt::print("bifurcation diagram: {} samples along {}, {} impact speeds (from {})\n\n", s.bif_samples, s.bif_input,
+                   s.bif_points, s.bif_source);
+    if (!s.conv_n.empty()) {
+        fmt::print("convergence of {} (target CI {} {}; {})\n", s.conv_output, s.conv_output.empty() ? "" : "width", num(s.conv_target),
+                   s.conv_stop);
+        fmt::print("  {:>10} {:>12} {:>10}\n", "N", "CI width", "wall s");
+        for (std::size_t b = 0; b < s.conv_n.size(); ++b)
+            fmt::print("  {:>10} {:>12} {:>10}\n", num(s.conv_n[b]), num(b < s.conv_width.size() ? s.conv_width[b] : NAN),
+                       num(b < s.conv_wall.size() ? s.conv_wall[b] : NAN));
         fmt::print("\n");
     }
 }
@@ -199,9 +297,37 @@ void print_json(const Summary& s) {
     for (const auto& z : s.sens) {
         w.key(z.output).begin_object().field("names", z.names);
         for (const auto& c : z.columns) w.field(c.first, c.second);
-        w.field("ranking", z.ranking).end_object();
+        for (const auto& c : z.cis) {
+            w.key(c.first).begin_array();
+            for (std::size_t k = 0; k + 1 < c.second.size(); k += 2)
+                w.begin_array().value(c.second[k]).value(c.second[k + 1]).end_array();
+            w.end_array();
+        }
+        if (!z.negative_significant.empty()) w.field("negative_significant", z.negative_significant);
+        if (z.sobol_n_used >= 0) w.field("sobol_n_used", z.sobol_n_used).field("sobol_n_dropped", z.sobol_n_dropped);
+        w.field("ranking", z.ranking);
+        if (!z.ranking_method.empty()) w.field("ranking_method", z.ranking_method);
+        std::vector<std::string> ranked;
+        for (auto j : z.ranking)
+            if (j >= 0 && static_cast<std::size_t>(j) < z.names.size()) ranked.push_back(z.names[static_cast<std::size_t>(j)]);
+        w.field("ranked_names", ranked);
+        if (!z.undefined.empty()) w.field("undefined", z.undefined);
+        w.end_object();
     }
     w.end_object();
+    if (!s.regime_most_likely.empty()) {
+        w.key("regime").begin_object().field("inputs", s.regime_inputs).field("classes", s.regime_classes);
+        w.field("bins", std::vector<std::int64_t>{s.regime_nx, s.regime_ny}).field("most_likely", s.regime_most_likely);
+        w.end_object();
+    }
+    if (!s.bif_input.empty())
+        w.key("bifurcation").begin_object().field("input", s.bif_input).field("source", s.bif_source)
+            .field("samples", s.bif_samples).field("points", s.bif_points).end_object();
+    if (!s.conv_n.empty()) {
+        w.key("convergence").begin_object().field("output", s.conv_output).field("target", s.conv_target);
+        w.field("stop", s.conv_stop).field("n", s.conv_n).field("ci_width", s.conv_width).field("wall_seconds", s.conv_wall);
+        w.end_object();
+    }
     w.end_object();
     std::puts(w.str().c_str());
 }

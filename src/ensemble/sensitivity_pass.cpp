@@ -153,7 +153,8 @@ std::vector<SummaryEntry> sensitivity_entries(const std::string& output, const s
         const std::string why_est = s.n_used < 2 ? fmt::format("fewer than 2 complete base indices ({} used)", s.n_used)
                                                  : std::string("zero output variance (a constant output)");
         const bool have = o.put("S1", s.S1, why_est);
-        if (o.put("ST", s.ST, why_est)) st = s.ST;
+        o.put("ST", s.ST, why_est);
+        st = s.ST;  // the ranking orders the defined scores (NaN last) even when the array is not stored
         const std::string why_ci = !have ? why_est
                                    : design.replicates() > 1 ? std::string("fewer than 2 replicates with a variance")
                                                              : std::string("no bootstrap (sensitivity.bootstrap = 0)");
@@ -180,7 +181,8 @@ std::vector<SummaryEntry> sensitivity_entries(const std::string& output, const s
         const auto traj = uq::morris_trajectories(y, inp, delta, d);
         const uq::MorrisIndices m = uq::morris(traj, d);
         const std::string why = "an input without two valid elementary effects (failed samples next to its steps)";
-        if (o.put("mu_star", m.mu_star, why)) mu_star = m.mu_star;
+        o.put("mu_star", m.mu_star, why);
+        mu_star = m.mu_star;
         o.put("mu", m.mu, why);
         o.put("sigma", m.sigma, why);
         o.e.push_back(ientry(o.base + "morris_n", m.n));
@@ -215,7 +217,8 @@ std::vector<SummaryEntry> sensitivity_entries(const std::string& output, const s
             ci.push_back(c.ci.hi);
         }
         const std::string whyp = "an input or the output explained exactly by the other inputs, or too few rows (n <= d + 1)";
-        if (o.put("prcc", r, whyp)) prcc_r = r;
+        o.put("prcc", r, whyp);
+        prcc_r = r;
         o.put("prcc_ci", ci, whyp, {static_cast<hsize_t>(d), 2});
         if (!ys.empty()) o.e.push_back(ientry(o.base + "correlation_n", {pr.empty() ? 0 : pr.front().n}, {0}));
     }
@@ -369,6 +372,7 @@ std::vector<SummaryEntry> analysis_pass(hid_t f, const Layout& L, const io::Scen
             out.push_back(ientry("bifurcation/orbit", b.orbit));
             out.push_back(ientry("bifurcation/offsets", b.offsets));
             out.push_back(dentry("bifurcation/v_impact", b.v_impact));
+            out.push_back(ientry("bifurcation/truncated", {b.truncated}, {0}));
         }
     }
     return out;

@@ -25,23 +25,32 @@ std::vector<double> settled_impact_speeds(std::span<const double> tau, std::span
 namespace {
 
 /// The events of one sample as columns, when the file stores per-sample event logs in CSR form
-/// (/events/offsets (N + 1), /events/tau, /events/kind, /events/v_before). Returns false when the
-/// file has no such logs.
+/// (ensemble/events.hpp: /events/offsets (N + 1), /events/tau, /events/kind (an enum over int8),
+/// /events/v_before, /events/dropped (N)). Returns false when the file has no such logs.
 struct EventLogs {
     bool present = false;
-    std::vector<std::int64_t> offsets;
-    io::Handle tau, kind, v_before;
+    std::vector<std::int64_t> offsets, dropped;
+    io::Handle tau, kind, v_before, kind_type;
     bool open(hid_t f, std::int64_t n) {
         if (!io::exists(f, "events/offsets") || !io::exists(f, "events/tau") || !io::exists(f, "events/kind") ||
             !io::exists(f, "events/v_before"))
             return false;
         offsets = io::read_int64s(f, "events/offsets");
         if (static_cast<std::int64_t>(offsets.size()) != n + 1) return false;
+        if (io::exists(f, "events/dropped")) dropped = io::read_int64s(f, "events/dropped");
         tau = io::open_dataset(f, "events/tau");
         kind = io::open_dataset(f, "events/kind");
         v_before = io::open_dataset(f, "events/v_before");
+        // The kinds are an HDF5 enum: read them through its native form (an int8 enum), which
+        // HDF5 converts to by name; an enum does not convert to a plain integer type.
+        io::Handle ft(H5Dget_type(kind), io::Handle::Kind::Datatype, "H5Dget_type events/kind");
+        kind_type = io::Handle(H5Tget_native_type(ft, H5T_DIR_ASCEND), io::Handle::Kind::Datatype, "H5Tget_native_type");
+        if (H5Tget_size(kind_type) != 1) throw std::runtime_error("bifurcation: /events/kind is not a one-byte enum");
         present = true;
         return true;
+    }
+    bool truncated(std::int64_t s) const {
+        return static_cast<std::size_t>(s) < dropped.size() && dropped[static_cast<std::size_t>(s)] > 0;
     }
     void read(std::int64_t s, std::vector<double>& t, std::vector<int>& k, std::vector<double>& v) const {
         const std::int64_t b = offsets[static_cast<std::size_t>(s)], e = offsets[static_cast<std::size_t>(s) + 1];
@@ -51,7 +60,9 @@ struct EventLogs {
         v.resize(static_cast<std::size_t>(n));
         if (n == 0) return;
         io::read_rows(tau, H5T_NATIVE_DOUBLE, b, n, t.data());
-        io::read_rows(kind, H5T_NATIVE_INT, b, n, k.data());
+        std::vector<std::int8_t> k8(static_cast<std::size_t>(n));
+        io::read_rows(kind, kind_type, b, n, k8.data());
+        k.assign(k8.begin(), k8.end());
         io::read_rows(v_before, H5T_NATIVE_DOUBLE, b, n, v.data());
     }
 };
@@ -84,7 +95,9 @@ Bifurcation bifurcation(hid_t f, const Layout& L, const io::Scene& scene, const 
         b.values.push_back(X[i * d + static_cast<std::size_t>(col)]);
         b.orbit.push_back(status[i] == 1 ? static_cast<int>(solver::OrbitClass::failed) : orbit.at(i));
         if (status[i] == 0) {
-            if (logs.present) {
+            if (logs.present && logs.truncated(s)) {
+                ++b.truncated;  // the stored log (the first events) stops before the settled window
+            } else if (logs.present) {
                 logs.read(s, t, k, v);
                 const auto sp = settled_impact_speeds(t, k, v, t_from);
                 b.v_impact.insert(b.v_impact.end(), sp.begin(), sp.end());

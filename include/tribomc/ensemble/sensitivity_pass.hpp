@@ -20,7 +20,8 @@
 // Finiteness: an undefined statistic (a constant output, no CI without bootstrap, too few rows) is
 // not stored: the entries returned here hold finite numbers only, and write_entries() (postpass.hpp)
 // refuses to write anything else. The entry `/sensitivity/<output>/undefined` lists, as strings,
-// the methods left out and why.
+// the methods left out and why. A per-input array with one undefined entry is left out whole;
+// `ranking` still orders the defined scores of its method (undefined ones last).
 #pragma once
 
 #include <hdf5.h>
@@ -72,6 +73,8 @@ struct Bifurcation {
     std::vector<std::int64_t> offsets; // samples + 1
     std::vector<double> v_impact;      // |v| before each impact of the settled motion
     std::string source;                // "events" (the last classify window) or "v_impact_max"
+    std::int64_t truncated = 0;        // samples whose stored event log was cut by the events cap
+                                       // (no velocities: the settled window is not in the file)
 };
 
 /// At most this many impacts per sample are kept (the last ones of the window): enough to show a
