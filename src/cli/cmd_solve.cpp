@@ -14,6 +14,7 @@
 #include "tribomc/io/h5_read.hpp"
 #include "tribomc/io/json.hpp"
 #include "tribomc/io/scene.hpp"
+#include "tribomc/io/physical_io.hpp"
 #include "tribomc/model/errors.hpp"
 #include "tribomc/solver/solve.hpp"
 
@@ -193,7 +194,10 @@ void run_solve(const SolveArgs& a) {
         const auto st = io::read_stored_sample(a.input, a.sample);
         sc = io::parse_scene(st.scene, a.input + ":scene", a.sets);
         pr = sc.problem;
-        for (std::size_t k = 0; k < st.names.size(); ++k) model::set_param(pr.params, st.names[k], st.inputs[k]);
+        // Physical inputs (issue 7) are mapped through eq. 15 exactly as the run mapped them.
+        const std::string why = io::sample_params(sc, st.names, st.inputs.data(), pr.params);
+        if (!why.empty())
+            throw ConfigError("--sample", std::to_string(a.sample), "a sample whose inputs map to a valid model", why);
         origin = a.input + " sample " + std::to_string(a.sample);
     } else {
         if (io::is_result_file(a.input))
