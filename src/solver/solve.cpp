@@ -757,7 +757,17 @@ Hit Driver::rk_find_event(double ta, double tb, double phiref, double& te) {
         const double e = cpl_->contact(ta + t, b + 3, g_of_mode(b[1]));
         return open_ ? e : -e;  // closed: event when e ≤ 0; open: when e ≥ 0
     };
-    const bool contact_varies = !(nz_ == 0 && m_.h_U.is_constant());
+    bool contact_varies = !(nz_ == 0 && m_.h_U.is_constant());
+    if (contact_varies && !open_) {
+        // While closed, e = h_U − u^w + (thermal part ≥ 0 for a flux Q ≥ 0), and u^w only grows: if
+        // the smallest h_U on the step minus the wear at its end stays positive, the contact cannot
+        // open within the step and the scan is skipped (it costs ~9 pressure evaluations a step).
+        double hmin = std::min(m_.h_U(ta), m_.h_U(tb));
+        for (double bp : m_.h_U.breakpoints())
+            if (bp > ta && bp < tb) hmin = std::min(hmin, m_.h_U(bp));
+        rk_.dense_all_off(H, b);
+        if (hmin - cpl_->wear(b + 3) > 1e-9) contact_varies = false;
+    }
 
     if (mode_ == Mode::Slip) {
         zeros(false, zv_);
