@@ -1,0 +1,337 @@
+#!/usr/bin/python3
+"""Report of a tribomc result file: PNG figures and an index.md with the summary tables.
+
+usage: /usr/bin/python3 scripts/report.py FILE.h5 --out DIR
+
+Figures (each written when the file has the data for it; index.md lists what was made):
+  hist_<scalar>.png        histograms of p_max, theta_max, wear_final (/summary/<scalar>/histogram_*)
+  classes.png              orbit-class probabilities with their 95 % Wilson intervals (/summary/orbit)
+  bands.png                p, theta(1, tau) and wear over time: mean, 25-75 % and 5-95 % bands
+                           (/summary/series/<name>, /series/tau)
+  sobol_<output>.png       S1 and ST with their CIs per input (/sensitivity/<output>, saltelli designs);
+                           for other designs correlations_<output>.png (Spearman and PRCC with CIs)
+                           or morris_<output>.png (mu*, sigma)
+  regime.png               most likely orbit class over the two [regime] inputs, shaded by its
+                           probability (/regime)
+  bifurcation.png          impact speeds of the settled motion against the swept input (/bifurcation)
+  convergence.png          CI width against N and wall time of a stop-on-target run (/convergence)
+Debian's python3 with h5py, numpy and matplotlib (Agg backend: no display needed).
+"""
+import argparse
+import os
+import sys
+
+import h5py
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+
+HIST_SCALARS = ["p_max", "theta_max", "wear_final"]
+BAND_SERIES = [("p", "contact pressure p"), ("theta", "surface temperature θ(1, τ)"), ("wear", "wear u^w")]
+DPI = 80
+
+
+def strings(ds):
+    return [x.decode() if isinstance(x, bytes) else str(x) for x in ds[()]]
+
+
+def save(fig, out, name, made, caption):
+    path = os.path.join(out, name)
+    fig.savefig(path, dpi=DPI, bbox_inches="tight")
+    plt.close(fig)
+    made.append((name, caption))
+
+
+def fmt(x):
+    return "-" if x is None or not np.isfinite(x) else f"{x:.4g}"
+
+
+def histograms(f, out, made):
+    for s in HIST_SCALARS:
+        base = f"summary/{s}"
+        if f"{base}/histogram_edges" not in f:
+            continue
+        e, c = f[f"{base}/histogram_edges"][()], f[f"{base}/histogram_counts"][()]
+        fig, ax = plt.subplots(figsize=(5, 3.2))
+        ax.stairs(c, e, fill=True, alpha=0.6)
+        if f"{base}/mean" in f:
+            ax.axvline(float(f[f"{base}/mean"][()]), color="k", lw=1, label="mean")
+            ax.legend()
+        ax.set_xlabel(s)
+        ax.set_ylabel("samples")
+        ax.set_title(f"{s}: {int(f[base + '/n_valid'][()])} valid samples")
+        save(fig, out, f"hist_{s}.png", made, f"Histogram of {s} over the valid samples of the design.")
+
+
+def classes(f, out, made):
+    if "summary/orbit/probability" not in f:
+        return
+    names = strings(f["summary/orbit/classes"])
+    p = f["summary/orbit/probability"][()]
+    ci = f["summary/orbit/probability_ci"][()]
+    cnt = f["summary/orbit/counts"][()]
+    keep = [k for k in range(len(names)) if cnt[k] > 0] or list(range(len(names)))
+    fig, ax = plt.subplots(figsize=(6, 3.2))
+    x = np.arange(len(keep))
+    ax.bar(x, p[keep], color="tab:blue", alpha=0.7)
+    ax.errorbar(x, p[keep], yerr=[p[keep] - ci[keep, 0], ci[keep, 1] - p[keep]], fmt="none", ecolor="k", capsize=4)
+    ax.set_xticks(x, [names[k] for k in keep], rotation=30, ha="right")
+    ax.set_ylabel("probability")
+    ax.set_ylim(0, 1)
+    ax.set_title(f"orbit classes ({int(cnt.sum())} samples; 95 % Wilson intervals)")
+    save(fig, out, "classes.png", made, "Probability of each orbit class that occurs, with 95 % Wilson intervals.")
+
+
+def bands(f, out, made):
+    have = [(n, lab) for n, lab in BAND_SERIES if f"summary/series/{n}/mean" in f]
+    if not have or "series/tau" not in f:
+        return
+    tau = f["series/tau"][()]
+    fig, axes = plt.subplots(len(have), 1, figsize=(6, 2.2 * len(have)), sharex=True, squeeze=False)
+    for ax, (n, lab) in zip(axes[:, 0], have):
+        g = f[f"summary/series/{n}"]
+        lv = list(np.round(g["quantile_levels"][()], 6))
+        q = g["quantiles"][()]
+        for lo, hi, a in ((0.05, 0.95, 0.2), (0.25, 0.75, 0.35)):
+            if lo in lv and hi in lv:
+                ax.fill_between(tau, q[lv.index(lo)], q[lv.index(hi)], alpha=a, color="tab:blue",
+                                label=f"{int(lo * 100)}-{int(hi * 100)} %")
+        ax.plot(tau, g["mean"][()], color="k", lw=1, label="mean")
+        ax.set_ylabel(n)
+        ax.set_title(lab, fontsize=9)
+    axes[0, 0].legend(fontsize=7, loc="best")
+    axes[-1, 0].set_xlabel("τ")
+    save(fig, out, "bands.png", made, "Mean and 25-75 % / 5-95 % bands over time of " + ", ".join(n for n, _ in have) + ".")
+
+
+def bar_with_ci(ax, x, v, ci, width, label, color):
+    ax.bar(x, v, width, label=label, color=color, alpha=0.75)
+    if ci is not None:
+        ax.errorbar(x, v, yerr=[v - ci[:, 0], ci[:, 1] - v], fmt="none", ecolor="k", capsize=3)
+
+
+def sensitivity(f, out, made):
+    if "sensitivity" not in f:
+        return
+    for o in sorted(f["sensitivity"]):
+        g = f["sensitivity"][o]
+        names = strings(g["names"])
+        x = np.arange(len(names))
+        safe = o.replace(":", "_")
+        if "S1" in g and "ST" in g:
+            fig, ax = plt.subplots(figsize=(max(4, 0.8 * len(names) + 2), 3.2))
+            bar_with_ci(ax, x - 0.2, g["S1"][()], g["S1_ci"][()] if "S1_ci" in g else None, 0.4, "S1", "tab:blue")
+            bar_with_ci(ax, x + 0.2, g["ST"][()], g["ST_ci"][()] if "ST_ci" in g else None, 0.4, "ST", "tab:orange")
+            ax.axhline(0, color="k", lw=0.5)
+            ax.set_xticks(x, names)
+            ax.set_ylabel("Sobol index")
+            ax.legend()
+            ax.set_title(f"Sobol indices of {o}")
+            save(fig, out, f"sobol_{safe}.png", made, f"First-order (S1) and total (ST) Sobol indices of {o} with their CIs.")
+        elif "mu_star" in g:
+            fig, ax = plt.subplots(figsize=(4.5, 3.2))
+            ax.scatter(g["mu_star"][()], g["sigma"][()] if "sigma" in g else np.zeros(len(names)))
+            for i, nm in enumerate(names):
+                ax.annotate(nm, (g["mu_star"][i], g["sigma"][i] if "sigma" in g else 0))
+            ax.set_xlabel("μ*")
+            ax.set_ylabel("σ")
+            ax.set_title(f"Morris screening of {o}")
+            save(fig, out, f"morris_{safe}.png", made, f"Morris μ* (importance) against σ (interaction/non-linearity) for {o}.")
+        elif "prcc" in g or "spearman" in g:
+            fig, ax = plt.subplots(figsize=(max(4, 0.8 * len(names) + 2), 3.2))
+            if "spearman" in g:
+                bar_with_ci(ax, x - 0.2, g["spearman"][()], g["spearman_ci"][()] if "spearman_ci" in g else None, 0.4,
+                            "Spearman", "tab:green")
+            if "prcc" in g:
+                bar_with_ci(ax, x + 0.2, g["prcc"][()], g["prcc_ci"][()] if "prcc_ci" in g else None, 0.4, "PRCC", "tab:purple")
+            ax.axhline(0, color="k", lw=0.5)
+            ax.set_xticks(x, names)
+            ax.set_ylim(-1.05, 1.05)
+            ax.legend(fontsize=8)
+            ax.set_title(f"rank correlations of {o}")
+            save(fig, out, f"correlations_{safe}.png", made, f"Spearman and partial rank correlation of {o} with each input.")
+
+
+def regime(f, out, made):
+    if "regime/most_likely" not in f:
+        return
+    ins = strings(f["regime/inputs"])
+    cls = strings(f["regime/classes"])
+    ex, ey = f[f"regime/edges_{ins[0]}"][()], f[f"regime/edges_{ins[1]}"][()]
+    ml = f["regime/most_likely"][()]
+    pr = f["regime/probability"][()]
+    present = sorted(set(int(c) for c in ml.ravel() if c >= 0))
+    cmap = plt.get_cmap("tab10")
+    rgba = np.ones(ml.shape + (4,))
+    for c in present:
+        rgba[ml == c] = cmap(present.index(c) % 10)
+    rgba[..., 3] = np.where(ml >= 0, 0.25 + 0.75 * pr, 0.0)
+    fig, ax = plt.subplots(figsize=(5.5, 4))
+    ax.imshow(np.transpose(rgba, (1, 0, 2)), origin="lower", aspect="auto", extent=(ex[0], ex[-1], ey[0], ey[-1]),
+              interpolation="nearest")
+    for c in present:
+        ax.scatter([], [], color=cmap(present.index(c) % 10), marker="s", label=cls[c])
+    ax.legend(fontsize=7, loc="upper left", bbox_to_anchor=(1.01, 1))
+    ax.set_xlabel(ins[0])
+    ax.set_ylabel(ins[1])
+    ax.set_title("most likely orbit class (opacity: its probability)", fontsize=9)
+    save(fig, out, "regime.png", made, f"Most likely orbit class in each ({ins[0]}, {ins[1]}) bin; opacity shows its probability.")
+
+
+def bifurcation_from_events(f, inp, max_impacts=64):
+    import tomllib
+    scene = tomllib.loads(f.attrs["scene"].decode() if isinstance(f.attrs["scene"], bytes) else f.attrs["scene"])
+    horizon = float(scene.get("solver", {}).get("horizon", 100.0))
+    window = float(scene.get("classify", {}).get("window", 0.0)) or 0.3 * horizon
+    names = strings(f["inputs/names"])
+    x = f["inputs/values"][()][:, names.index(inp)]
+    st, ob = f["samples/status"][()], f["samples/orbit"][()]
+    eo = f["events/offsets"][()]
+    tau, vb = f["events/tau"][()], f["events/v_before"][()]
+    kinds = f["events/kind"][()]
+    impact = h5py.check_enum_dtype(f["events/kind"].dtype)["impact"]
+    ks, os_, off, vs = [], [], [0], []
+    for i in range(st.size):
+        if st[i] < 0:
+            continue
+        ks.append(x[i])
+        os_.append(ob[i] if st[i] == 0 else 10)
+        if st[i] == 0:
+            sl = slice(eo[i], eo[i + 1])
+            m = (kinds[sl] == impact) & (tau[sl] >= horizon - window) & np.isfinite(vb[sl])
+            vs.extend(np.abs(vb[sl][m])[-max_impacts:])
+        off.append(len(vs))
+    return np.array(ks), np.array(os_), np.array(off), np.array(vs)
+
+
+def bifurcation(f, out, made):
+    if "bifurcation/input" not in f:
+        return
+    inp = strings(f["bifurcation/input"])[0]
+    src = strings(f["bifurcation/source"])[0]
+    k = f[f"bifurcation/{inp}"][()]
+    off = f["bifurcation/offsets"][()]
+    v = f["bifurcation/v_impact"][()]
+    orbit = f["bifurcation/orbit"][()]
+    if src != "events" and "events/offsets" in f:
+        # /bifurcation was computed before the file's /events were assembled: take the impacts of
+        # the classify window from /events here (the same rule as the post-pass).
+        k, orbit, off, v = bifurcation_from_events(f, inp)
+        src = "events"
+    try:
+        enum = h5py.check_enum_dtype(f["samples/orbit"].dtype)
+        names = {val: nm for nm, val in enum.items()}
+    except Exception:
+        names = {}
+    xs = np.repeat(k, np.diff(off))
+    cs = np.repeat(orbit, np.diff(off))
+    fig, ax = plt.subplots(figsize=(6, 3.5))
+    cmap = plt.get_cmap("tab10")
+    for j, c in enumerate(sorted(set(cs.tolist()))):
+        m = cs == c
+        ax.scatter(xs[m], v[m], s=4, color=cmap(j % 10), label=names.get(c, str(c)))
+    ax.set_xlabel(inp)
+    ax.set_ylabel("impact speed |v⁻|")
+    ax.legend(fontsize=7, markerscale=3)
+    ax.set_title(f"bifurcation diagram ({'settled-motion impacts' if src == 'events' else 'v_impact_max per sample'})",
+                 fontsize=9)
+    save(fig, out, "bifurcation.png", made,
+         f"Impact speeds of the settled motion against {inp} (source: {src}), coloured by orbit class.")
+
+
+def convergence(f, out, made):
+    if "convergence/n" not in f:
+        return
+    n, w, t = f["convergence/n"][()], f["convergence/ci_width"][()], f["convergence/wall_seconds"][()]
+    target = float(f["convergence/target"][()]) if "convergence/target" in f else None
+    outname = strings(f["convergence/output"])[0] if "convergence/output" in f else ""
+    fig, (a1, a2) = plt.subplots(1, 2, figsize=(8, 3.2))
+    for ax, xv, xl in ((a1, n, "N (samples)"), (a2, t, "wall seconds")):
+        ax.loglog(xv, w, "o-")
+        if target:
+            ax.axhline(target, color="r", ls="--", lw=1, label="target")
+            ax.legend(fontsize=8)
+        ax.set_xlabel(xl)
+        ax.set_ylabel("CI half-width")
+    if len(n) >= 2:
+        ref = w[0] * (n / n[0]) ** -0.5
+        a1.loglog(n, ref, "k:", lw=1)
+    a1.set_title(f"{outname}: CI vs N (dotted: N^-1/2)", fontsize=9)
+    a2.set_title("what the accuracy costs", fontsize=9)
+    save(fig, out, "convergence.png", made, f"Half-width of the {outname} CI against N and against wall time, batch by batch.")
+
+
+def tables(f):
+    md = []
+    attrs = f.attrs
+    md.append(f"design `{attrs.get('design', b'').decode() if isinstance(attrs.get('design'), bytes) else attrs.get('design')}`, "
+              f"{int(attrs['n_samples'])} samples, seed {int(attrs['seed'])}, {int(attrs['n_ranks'])} ranks, "
+              f"{float(attrs['wall_seconds']):.3g} s, complete = {int(attrs['complete'])}\n")
+    if "run/scalars" in f:
+        md.append("| scalar | n | mean | std | mean 95 % CI | q05 | median | q95 |")
+        md.append("|---|---|---|---|---|---|---|---|")
+        for s in strings(f["run/scalars"]):
+            g = f.get(f"summary/{s}")
+            if g is None or "mean" not in g:
+                continue
+            lv = list(np.round(g["quantile_levels"][()], 6)) if "quantile_levels" in g else []
+            q = g["quantiles"][()] if "quantiles" in g else []
+
+            def qq(p):
+                return q[lv.index(p)] if p in lv else None
+            ci = g["mean_ci"][()] if "mean_ci" in g else [np.nan, np.nan]
+            std = float(g["std"][()]) if "std" in g else None
+            md.append(f"| {s} | {int(g['n_valid'][()])} | {fmt(float(g['mean'][()]))} | {fmt(std)} | "
+                      f"[{fmt(ci[0])}, {fmt(ci[1])}] | {fmt(qq(0.05))} | {fmt(qq(0.5))} | {fmt(qq(0.95))} |")
+        md.append("")
+    if "summary/orbit/counts" in f:
+        names = strings(f["summary/orbit/classes"])
+        cnt, p, ci = f["summary/orbit/counts"][()], f["summary/orbit/probability"][()], f["summary/orbit/probability_ci"][()]
+        md.append("| orbit class | count | probability | 95 % Wilson CI |")
+        md.append("|---|---|---|---|")
+        for k, nm in enumerate(names):
+            if cnt[k] > 0:
+                md.append(f"| {nm} | {cnt[k]} | {fmt(p[k])} | [{fmt(ci[k, 0])}, {fmt(ci[k, 1])}] |")
+        md.append("")
+    if "sensitivity" in f:
+        md.append("### Sensitivity rankings (most influential first)\n")
+        md.append("| output | ranked by | ranking |")
+        md.append("|---|---|---|")
+        for o in sorted(f["sensitivity"]):
+            g = f["sensitivity"][o]
+            if "ranking" not in g:
+                continue
+            names = strings(g["names"])
+            method = strings(g["ranking_method"])[0]
+            key = {"ST": "ST", "mu_star": "mu_star", "abs_prcc": "prcc"}[method]
+            sc = g[key][()] if key in g else None
+            parts = [f"{names[i]} ({fmt(sc[i])})" if sc is not None else names[i] for i in g["ranking"][()]]
+            md.append(f"| {o} | {method} | " + ", ".join(parts) + " |")
+        md.append("")
+    return md
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    ap.add_argument("file")
+    ap.add_argument("--out", required=True)
+    a = ap.parse_args()
+    os.makedirs(a.out, exist_ok=True)
+    made = []
+    with h5py.File(a.file, "r") as f:
+        for step in (histograms, classes, bands, sensitivity, regime, bifurcation, convergence):
+            step(f, a.out, made)
+        md = [f"# Report: {os.path.basename(a.file)}\n"] + tables(f)
+    md.append("## Figures\n")
+    for name, cap in made:
+        md.append(f"![{name}]({name})\n\n{cap}\n")
+    with open(os.path.join(a.out, "index.md"), "w") as fh:
+        fh.write("\n".join(md))
+    print(f"report: {len(made)} figures and index.md in {a.out}: " + ", ".join(n for n, _ in made))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
