@@ -215,21 +215,20 @@ void print_progress(std::int64_t done, std::int64_t total, std::int64_t failed, 
 /// Rank 0, serial, after every rank closed the parallel file: reasons, /summary, attributes.
 void finish_file(const std::string& out, const Layout& L, const Accumulators& acc,
                  const std::vector<SummaryEntry>& post, bool test_model, double level, int n_ranks,
-                 double wall_this_run, RunReport& rep) {
+                 double wall_this_run, bool stage_events, RunReport& rep) {
     io::Handle f = io::open_file(out, true);
-    // /events from the staging files. A complete file whose staging is gone (resumed after it
-    // finished) keeps the /events it has.
-    if (L.events) {
+    // /events from the staging files (a complete file resumed keeps the /events it has).
+    if (stage_events) {
         const double t0 = MPI_Wtime();
-        const std::string dir = events_staging_dir(out);
-        const bool was_complete = io::read_attr_int(f, "complete") != 0;
-        if (std::filesystem::is_directory(dir) || !was_complete || !io::exists(f, "events/offsets")) {
-            const StagedIndex idx = scan_staging(dir, L.n);
-            const EventsWritten w = assemble_events(f, idx, L.events_cap);
-            rep.events_stored = w.events;
-            rep.events_dropped = w.dropped;
-        }
+        const StagedIndex idx = scan_staging(events_staging_dir(out), L.n);
+        const EventsWritten w = assemble_events(f, idx, L.events_cap);
+        rep.events_stored = w.events;
+        rep.events_dropped = w.dropped;
         rep.events_seconds = MPI_Wtime() - t0;
+    } else if (L.events) {
+        io::Handle g = io::open_group(f, "events");
+        rep.events_stored = io::read_attr_int(g, "n_events");
+        rep.events_dropped = io::read_attr_int(g, "n_dropped");
     }
     // /samples/reason (vlen) from the staging column, in blocks.
     {
@@ -376,6 +375,9 @@ RunReport run_ensemble(MPI_Comm comm, const RunOptions& o) {
     IntervalSet todo;
     std::int64_t resumed = 0;
     int run_id = 0;  // this run's number on the file's event staging directory
+    // Events are staged and assembled unless the file is complete with /events already assembled
+    // (a --resume of a finished file computes nothing and keeps them).
+    int stage_events = L.events ? 1 : 0;
     if (rank == 0) {
         try {
             namespace fs = std::filesystem;
@@ -406,7 +408,11 @@ RunReport run_ensemble(MPI_Comm comm, const RunOptions& o) {
                                       "the cap the file was started with, " + std::to_string(FL.events_cap),
                                       "a resumed run must store events the same way");
                 io::Handle st = io::open_dataset(f, "samples/status");
-                if (L.events && !info.complete) {
+                if (L.events && info.complete && io::exists(f, "events/offsets")) {
+                    stage_events = 0;
+                    fs::remove_all(events_staging_dir(rep.out));  // left by a kill right after completion
+                }
+                if (stage_events) {
                     // A row counts as done only with its event log staged: rows whose record is
                     // torn or lost are reset to "not yet run" and computed again.
                     const StagedIndex idx = scan_staging(events_staging_dir(rep.out), L.n);
@@ -443,7 +449,7 @@ RunReport run_ensemble(MPI_Comm comm, const RunOptions& o) {
                 create_result_file(rep.out, L, meta);
                 todo = IntervalSet::range(L.n);
             }
-            if (L.events) {
+            if (stage_events) {
                 fs::create_directories(events_staging_dir(rep.out));
                 run_id = next_run_id(events_staging_dir(rep.out));
             }
@@ -456,6 +462,7 @@ RunReport run_ensemble(MPI_Comm comm, const RunOptions& o) {
     err.share(comm);
     MPI_Bcast(&resumed, 1, MPI_INT64_T, 0, comm);
     MPI_Bcast(&run_id, 1, MPI_INT, 0, comm);
+    MPI_Bcast(&stage_events, 1, MPI_INT, 0, comm);
     rep.resumed = resumed;
     const std::int64_t to_do = L.n - resumed;
 
@@ -492,7 +499,7 @@ RunReport run_ensemble(MPI_Comm comm, const RunOptions& o) {
         // Event logs: this rank's staging file (created by every rank before the first chunk;
         // a failure here is collective, so no rank is left waiting for chunks).
         std::unique_ptr<EventStager> stager;
-        if (L.events) {
+        if (stage_events) {
             SetupError serr;
             try {
                 stager = std::make_unique<EventStager>(events_staging_dir(rep.out), run_id, rank, L.events_cap);
@@ -626,7 +633,7 @@ RunReport run_ensemble(MPI_Comm comm, const RunOptions& o) {
                 auto es = unpack(part);
                 post.insert(post.end(), es.begin(), es.end());
             }
-            finish_file(rep.out, L, acc, post, test_model, po.level, size, MPI_Wtime() - t_start, rep);
+            finish_file(rep.out, L, acc, post, test_model, po.level, size, MPI_Wtime() - t_start, stage_events != 0, rep);
             // The file is complete: its staging files are no longer needed.
             if (L.events) std::filesystem::remove_all(events_staging_dir(rep.out));
         } catch (const std::exception& e) {
