@@ -7,6 +7,7 @@
 
 #include "tribomc/ensemble/sampler.hpp"
 #include "tribomc/ensemble/sensitivity_pass.hpp"
+#include "tribomc/ensemble/target.hpp"
 #include "tribomc/io/scene.hpp"
 #include "tribomc/model/errors.hpp"
 #include "tribomc/uq/stats.hpp"
@@ -129,7 +130,7 @@ std::vector<SummaryEntry> postpass(hid_t f, const Layout& L, const std::vector<i
     // Sensitivity, regime map, bifurcation: the items go with the scalar columns.
     if (o.analysis && !scalars.empty() && io::has_attr(f, "scene")) {
         const io::Scene scene = io::parse_scene(io::read_attr_string(f, "scene"), "the result file's scene attribute");
-        const Sampler sampler(scene);
+        const Sampler sampler(run_scene(scene));  // a target run's file holds the budget's rows
         const std::vector<AnalysisItem> all = analysis_items(f, L, scene);
         const std::size_t nS = L.scalars.size();
         std::vector<AnalysisItem> mine;

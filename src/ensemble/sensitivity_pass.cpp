@@ -131,7 +131,8 @@ std::vector<SummaryEntry> sensitivity_entries(const std::string& output, const s
                                               std::span<const double> X, std::span<const double> y) {
     const int d = static_cast<int>(names.size());
     const std::size_t rows = y.size();
-    if (d < 1 || X.size() != rows * static_cast<std::size_t>(d) || static_cast<long>(rows) != design.size())
+    // rows may be a prefix of the design (a stop-on-target run that stopped before its budget).
+    if (d < 1 || X.size() != rows * static_cast<std::size_t>(d) || static_cast<long>(rows) > design.size())
         throw std::invalid_argument("sensitivity_entries: inputs, output and design sizes disagree");
     Out o;
     o.base = "sensitivity/" + output + "/";
@@ -329,10 +330,22 @@ std::vector<SummaryEntry> analysis_pass(hid_t f, const Layout& L, const io::Scen
     if (design.size() != L.n || design.dim() != L.d())
         throw std::runtime_error(fmt::format("post-pass: the file's scene gives a design of {} rows x {} inputs, the file has {} x {}",
                                              design.size(), design.dim(), L.n, L.d()));
-    const std::vector<std::int8_t> status = read_int8_column(f, "samples/status", L.n);
+    std::vector<std::int8_t> status = read_int8_column(f, "samples/status", L.n);
     std::vector<std::int8_t> orbit;
     if (io::exists(f, "samples/orbit")) orbit = read_int8_column(f, "samples/orbit", L.n);
-    const std::vector<double> X = read_inputs(f, L);
+    std::vector<double> X = read_inputs(f, L);
+    Layout Lr = L;
+    if (scene.target.enabled) {
+        // A stop-on-target run computes a prefix of the design (whole batches): analyse that.
+        std::int64_t n = L.n;
+        while (n > 0 && status[static_cast<std::size_t>(n - 1)] < 0) --n;
+        const std::int64_t per = design.kind() == uq::DesignKind::Saltelli ? L.d() + 2 : 1;
+        n = (n + per - 1) / per * per;
+        status.resize(static_cast<std::size_t>(n));
+        if (!orbit.empty()) orbit.resize(static_cast<std::size_t>(n));
+        X.resize(static_cast<std::size_t>(n * L.d()));
+        Lr.n = n;
+    }
     // Rank correlations of a design that holds some inputs fixed (a grid's other inputs sit at
     // their medians) are over the inputs that vary: /sensitivity/<output>/names lists those.
     std::vector<std::string> names = L.inputs;
@@ -342,7 +355,7 @@ std::vector<SummaryEntry> analysis_pass(hid_t f, const Layout& L, const io::Scen
         std::vector<int> varying;
         const std::size_t d = static_cast<std::size_t>(L.d());
         for (std::size_t j = 0; j < d; ++j)
-            for (std::size_t i = 1; i < static_cast<std::size_t>(L.n); ++i)
+            for (std::size_t i = 1; i < static_cast<std::size_t>(Lr.n); ++i)
                 if (X[i * d + j] != X[j]) {
                     varying.push_back(static_cast<int>(j));
                     break;
@@ -350,22 +363,22 @@ std::vector<SummaryEntry> analysis_pass(hid_t f, const Layout& L, const io::Scen
         if (!varying.empty() && varying.size() < d) {
             names.clear();
             for (int j : varying) names.push_back(L.inputs[static_cast<std::size_t>(j)]);
-            Xv.reserve(static_cast<std::size_t>(L.n) * varying.size());
-            for (std::size_t i = 0; i < static_cast<std::size_t>(L.n); ++i)
+            Xv.reserve(static_cast<std::size_t>(Lr.n) * varying.size());
+            for (std::size_t i = 0; i < static_cast<std::size_t>(Lr.n); ++i)
                 for (int j : varying) Xv.push_back(X[i * d + static_cast<std::size_t>(j)]);
         }
     }
     const std::vector<double>& Xs = Xv.empty() ? X : Xv;
     for (const AnalysisItem& it : items) {
         if (it.kind == AnalysisItem::Kind::Sensitivity) {
-            const std::vector<double> y = output_column(f, L, it.output, status, orbit.empty() ? nullptr : &orbit);
+            const std::vector<double> y = output_column(f, Lr, it.output, status, orbit.empty() ? nullptr : &orbit);
             auto e = sensitivity_entries(it.output, names, design, scene.sensitivity, Xs, y);
             out.insert(out.end(), std::make_move_iterator(e.begin()), std::make_move_iterator(e.end()));
         } else if (it.kind == AnalysisItem::Kind::Regime) {
-            auto e = regime_entries(L, scene, design, X, status, orbit);
+            auto e = regime_entries(Lr, scene, design, X, status, orbit);
             out.insert(out.end(), std::make_move_iterator(e.begin()), std::make_move_iterator(e.end()));
         } else {
-            const Bifurcation b = bifurcation(f, L, scene, design, X, status, orbit);
+            const Bifurcation b = bifurcation(f, Lr, scene, design, X, status, orbit);
             out.push_back(sentry("bifurcation/input", {b.input}));
             out.push_back(sentry("bifurcation/source", {b.source}));
             out.push_back(dentry("bifurcation/" + b.input, b.values));
