@@ -67,3 +67,25 @@ add_test(NAME "ensemble: jobs/slurm.sbatch on a local single-node Slurm cluster"
                  ${CMAKE_CURRENT_SOURCE_DIR}/scenes/repro.toml ${CMAKE_CURRENT_BINARY_DIR}/slurm)
 set_tests_properties("ensemble: jobs/slurm.sbatch on a local single-node Slurm cluster"
                      PROPERTIES LABELS slurm TIMEOUT 300)
+
+# Sensitivity post-pass and report (issue 5; docs/sensitivity.md): test models through `tribomc run`
+# (quick: one run per model; long: the 32-seed coverage and the RMSE slopes), and report.py.
+set(_py3 /usr/bin/python3)
+add_test(NAME "sensitivity: Ishigami and g-function through tribomc run give the analytic indices within their CIs"
+         COMMAND ${_py3} ${CMAKE_CURRENT_SOURCE_DIR}/check_sobol_models.py $<TARGET_FILE:tribomc> ${CMAKE_SOURCE_DIR}
+                 ${CMAKE_CURRENT_BINARY_DIR}/sobol_quick quick)
+add_test(NAME "sensitivity: 95 % bootstrap CIs cover the analytic indices in at least 85 % of 32 seeds at N = 2^14"
+         COMMAND ${_py3} ${CMAKE_CURRENT_SOURCE_DIR}/check_sobol_models.py $<TARGET_FILE:tribomc> ${CMAKE_SOURCE_DIR}
+                 ${CMAKE_CURRENT_BINARY_DIR}/sobol_coverage coverage)
+add_test(NAME "sensitivity: RMSE of the indices falls like N^-1/2 with a Monte Carlo base and faster with Sobol"
+         COMMAND ${_py3} ${CMAKE_CURRENT_SOURCE_DIR}/check_sobol_models.py $<TARGET_FILE:tribomc> ${CMAKE_SOURCE_DIR}
+                 ${CMAKE_CURRENT_BINARY_DIR}/sobol_slopes slopes)
+add_test(NAME "report: scripts/report.py writes every figure and index.md for small result files"
+         COMMAND ${_py3} ${CMAKE_CURRENT_SOURCE_DIR}/check_report.py $<TARGET_FILE:tribomc> ${CMAKE_SOURCE_DIR}
+                 ${CMAKE_CURRENT_BINARY_DIR}/report)
+set_tests_properties("sensitivity: Ishigami and g-function through tribomc run give the analytic indices within their CIs"
+                     "report: scripts/report.py writes every figure and index.md for small result files"
+                     PROPERTIES ENVIRONMENT "${TRIBOMC_TEST_ENV}" TIMEOUT 120)
+set_tests_properties("sensitivity: 95 % bootstrap CIs cover the analytic indices in at least 85 % of 32 seeds at N = 2^14"
+                     "sensitivity: RMSE of the indices falls like N^-1/2 with a Monte Carlo base and faster with Sobol"
+                     PROPERTIES ENVIRONMENT "${TRIBOMC_TEST_ENV}" TIMEOUT 1800 LABELS long)
