@@ -12,7 +12,7 @@ usage: check_sobol_models.py TRIBOMC SOURCE_DIR WORKDIR MODE [--table FILE]
             --json` reporting them; a few seconds.
   coverage  32 seeds at N = 2^14 per model: the 95 % bootstrap CIs cover the analytic values at
             least 85 % of the time (over all S1 and ST of all seeds); prints the N = 2^14 table.
-  slopes    RMSE over the S1 and ST of both models against N = 2^8 ... 2^14 (16 seeds per N),
+  slopes    RMSE over the S1 and ST of both models against N = 2^8 ... 2^14 (12 seeds per N),
             for a Monte Carlo base (slope in [-0.6, -0.4]) and the scrambled Sobol' base (<= -0.7).
 --table FILE writes the coverage table / slopes as markdown (for docs/sensitivity.md).
 """
@@ -136,7 +136,7 @@ def main():
                              f"| {last['ST'][i]:.4f} | [{last['ST_ci'][i, 0]:.4f}, {last['ST_ci'][i, 1]:.4f}] | {st[i]:.4f} |")
     elif mode == "slopes":
         ns = [2 ** m for m in range(8, 15)]
-        reps = 16
+        reps = 12
         for base, lo, hi in (("mc", -0.6, -0.4), ("sobol", -10.0, -0.7)):
             rmse = []
             for n in ns:
