@@ -1,6 +1,7 @@
 // Event logs (events.hpp): staging records, torn and corrupt tails, duplicates, the per-sample
 // cap, and the assembly into the flat /events arrays with offsets (no MPI).
 #include <catch2/catch.hpp>
+#include <unistd.h>
 
 #include <cmath>
 #include <filesystem>
@@ -21,7 +22,9 @@ namespace {
 namespace fs = std::filesystem;
 
 std::string fresh_dir(const char* name) {
-    const fs::path p = fs::temp_directory_path() / (std::string("tribomc_events_") + name);
+    // Per process: other build directories may run these tests at the same time.
+    const fs::path p = fs::temp_directory_path() /
+                       (std::string("tribomc_events_") + name + "_" + std::to_string(::getpid()));
     fs::remove_all(p);
     fs::create_directories(p);
     return p.string();
