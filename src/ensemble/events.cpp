@@ -1,6 +1,7 @@
 #include "tribomc/ensemble/events.hpp"
 
 #include <fcntl.h>
+#include <sys/resource.h>
 #include <sys/stat.h>
 #include <unistd.h>
 #include <zlib.h>  // crc32: zlib comes with HDF5 (its deflate filter), so no new dependency
@@ -75,6 +76,39 @@ struct Fd {
     }
     Fd(Fd&& o) noexcept : fd(o.fd) { o.fd = -1; }
     Fd(const Fd&) = delete;
+};
+
+/// Read access to every staging file during assembly. Records of consecutive samples sit in
+/// different files, so all of them are kept open when the descriptor limit allows (the soft limit
+/// is raised to the hard one for runs on thousands of ranks); beyond that a file is opened per
+/// record, which is slower but still correct.
+class StagingReader {
+public:
+    StagingReader(const std::vector<std::string>& files, std::size_t max_open) : files_(files) {
+        rlimit rl{};
+        std::size_t limit = 1024;
+        if (::getrlimit(RLIMIT_NOFILE, &rl) == 0) {
+            if (rl.rlim_cur < rl.rlim_max && rl.rlim_cur < files.size() + 64) {
+                rlimit want = rl;
+                want.rlim_cur = std::min<rlim_t>(rl.rlim_max, static_cast<rlim_t>(files.size() + 64));
+                if (::setrlimit(RLIMIT_NOFILE, &want) == 0) rl = want;
+            }
+            limit = rl.rlim_cur == RLIM_INFINITY ? files.size() + 64 : static_cast<std::size_t>(rl.rlim_cur);
+        }
+        if (max_open > 0) limit = std::min(limit, max_open + 32);
+        if (files.size() + 32 <= limit)
+            for (const auto& p : files) fds_.emplace_back(p);
+    }
+    /// Read n bytes at `off` of file `i` (false when the file is shorter).
+    bool read(std::size_t i, void* buf, std::size_t n, std::int64_t off) const {
+        if (!fds_.empty()) return pread_all(fds_[i].fd, buf, n, off);
+        Fd fd(files_[i]);
+        return pread_all(fd.fd, buf, n, off);
+    }
+
+private:
+    const std::vector<std::string>& files_;
+    std::vector<Fd> fds_;
 };
 
 /// run<k>.rank<r>.tev → (k, r); false for other names.
@@ -234,7 +268,7 @@ std::vector<std::int64_t> missing_event_rows(const StagedIndex& idx, const std::
 
 // ---- assembly --------------------------------------------------------------------------------
 
-EventsWritten assemble_events(hid_t f, const StagedIndex& idx, std::int64_t cap) {
+EventsWritten assemble_events(hid_t f, const StagedIndex& idx, std::int64_t cap, std::size_t max_open) {
     const auto N = static_cast<std::int64_t>(idx.by_sample.size());
     std::int64_t E = 0;
     for (std::int64_t i = 0; i < N; ++i) {
@@ -244,9 +278,7 @@ EventsWritten assemble_events(hid_t f, const StagedIndex& idx, std::int64_t cap)
                                      " has a row but no staged event log (rerun with --resume to recompute it)");
         E += r.stored;
     }
-    std::vector<Fd> fds;
-    fds.reserve(idx.files.size());
-    for (const auto& p : idx.files) fds.emplace_back(p);
+    const StagingReader files(idx.files, max_open);
 
     io::unlink(f, "events");
     io::Handle g = io::create_group(f, "events");
@@ -289,7 +321,7 @@ EventsWritten assemble_events(hid_t f, const StagedIndex& idx, std::int64_t cap)
             const auto s = static_cast<std::size_t>(r.stored);
             const std::size_t len = kHeaderBytes + kBytesPerEvent * s;
             rec.resize(len);
-            if (!pread_all(fds[static_cast<std::size_t>(r.file)].fd, rec.data(), len, r.offset))
+            if (!files.read(static_cast<std::size_t>(r.file), rec.data(), len, r.offset))
                 throw std::runtime_error("events: " + idx.files[static_cast<std::size_t>(r.file)] +
                                          " changed while assembling");
             Header h;

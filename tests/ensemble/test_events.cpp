@@ -4,6 +4,7 @@
 #include <unistd.h>
 
 #include <cmath>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <limits>
@@ -73,6 +74,18 @@ TEST_CASE("Staged event logs from two ranks assemble in sample order with offset
         const EventsWritten w = assemble_events(f, idx, cap);
         CHECK(w.events == 2 + 0 + 3 + 1);
         CHECK(w.dropped == 2);
+    }
+    {
+        // The same with one descriptor at a time (runs on more ranks than open files allow).
+        io::Handle g = io::create_file((fs::path(dir) / "e1.h5").string());
+        assemble_events(g, idx, cap, 1);
+        for (const char* d : {"events/tau", "events/v_before", "events/offsets"}) {
+            const auto a = io::read_doubles(g, d);
+            io::Handle f0 = io::open_file(path, false);
+            const auto b = io::read_doubles(f0, d);
+            REQUIRE(a.size() == b.size());
+            CHECK(std::memcmp(a.data(), b.data(), 8 * a.size()) == 0);
+        }
     }
     io::Handle f = io::open_file(path, false);
     CHECK(io::read_int64s(f, "events/offsets") == std::vector<std::int64_t>{0, 2, 2, 5, 6});

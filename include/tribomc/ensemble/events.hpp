@@ -110,8 +110,10 @@ struct EventsWritten {
 
 /// Rank 0, serial, file open for writing: replace /events/* by the flat arrays assembled from the
 /// staging index (every sample must have a record; throws std::runtime_error naming the first
-/// sample without one). Writes the /events attributes cap, n_events, n_dropped.
-EventsWritten assemble_events(hid_t file, const StagedIndex& idx, std::int64_t cap);
+/// sample without one). Writes the /events attributes cap, n_events, n_dropped. Keeps every
+/// staging file open (raising the descriptor soft limit if needed) unless there are more than
+/// `max_open` (0: the process limit), then opens a file per record.
+EventsWritten assemble_events(hid_t file, const StagedIndex& idx, std::int64_t cap, std::size_t max_open = 0);
 
 /// One sample's stored events read back from /events (for tests and replay checks).
 struct StoredEvents {
