@@ -11,7 +11,9 @@
 #include "tribomc/cli/command.hpp"
 #include "tribomc/io/h5.hpp"
 #include "tribomc/io/json.hpp"
+#include "tribomc/io/physical_h5.hpp"
 #include "tribomc/model/errors.hpp"
+#include "tribomc/model/physical.hpp"
 
 namespace {
 
@@ -23,6 +25,7 @@ struct ScalarSummary {
     double mean = NAN, std = NAN, ci_lo = NAN, ci_hi = NAN;
     std::int64_t n_valid = 0;
     std::vector<double> levels, quantiles;
+    std::string unit;  // --units physical: SI unit of the values (issue 7); empty: dimensionless
 };
 
 struct Summary {
@@ -62,6 +65,8 @@ struct Summary {
     // /bifurcation
     std::string bif_input, bif_source;
     std::int64_t bif_samples = 0, bif_points = 0;
+    std::optional<model::Scales> scales;  // root attributes of a scene with [physical] (issue 7)
+    bool physical_units = false;          // --units physical applied
 };
 
 double read_one(hid_t f, const std::string& p) {
@@ -86,6 +91,7 @@ Summary load(const std::string& path) {
     s.n_ranks = io::read_attr_int(f, "n_ranks");
     s.complete = io::read_attr_int(f, "complete") != 0;
     s.wall = io::read_attr_double(f, "wall_seconds");
+    s.scales = io::read_scales_h5(f);
     {
         Handle ds = io::open_dataset(f, "samples/status");
         const std::int64_t B = 1 << 16;
@@ -170,6 +176,23 @@ Summary load(const std::string& path) {
     return s;
 }
 
+// --units physical (issue 7): every scalar with a physical unit scaled by its nominal scale
+// (model::result_unit: p → P*, θ → T*, u^w → U0, period → t*). Linear maps commute with means,
+// standard deviations and quantiles, so the stored statistics convert exactly.
+void to_physical_units(Summary& s) {
+    if (!s.scales)
+        throw ConfigError("--units", "physical", "a result file of a scene with [physical] (root attribute units = \"physical\")",
+                          "this file stores no scales: its scene is dimensionless");
+    for (auto& x : s.scalars) {
+        const model::UnitScale u = model::result_unit(x.name, *s.scales);
+        if (!u.known) continue;
+        for (double* v : {&x.mean, &x.std, &x.ci_lo, &x.ci_hi}) *v *= u.factor;
+        for (double& q : x.quantiles) q *= u.factor;
+        x.unit = u.unit;
+    }
+    s.physical_units = true;
+}
+
 std::string num(double x) { return std::isfinite(x) ? fmt::format("{:.6g}", x) : std::string("-"); }
 std::string num4(double x) { return std::isfinite(x) ? fmt::format("{:.4g}", x) : std::string("-"); }
 
@@ -183,12 +206,19 @@ void print_tables(const Summary& s) {
     fmt::print("{}: tribomc {} ({}), design {}, seed {}, {} samples, {} ranks, {:.3g} s, {}\n", s.file, s.version,
                s.commit, s.design, s.seed, s.n_samples, s.n_ranks, s.wall, s.complete ? "complete" : "INCOMPLETE");
     fmt::print("samples: {} ok, {} failed, {} not run\n\n", s.ok, s.failed, s.pending);
+    if (s.physical_units)
+        fmt::print("physical units, nominal scales: t_star = {} s, P_star = {} Pa, T_star = {} K, U0 = {} m, V_star = {} m/s"
+                   "\n(per-sample scales: /inputs_dimensionless/t_star, P_star)\n\n",
+                   num(s.scales->t_star), num(s.scales->P_star), num(s.scales->T_star), num(s.scales->U0),
+                   num(s.scales->V_star));
     if (!s.scalars.empty()) {
-        fmt::print("{:<16} {:>8} {:>12} {:>12} {:>27} {:>12} {:>12} {:>12}\n", "scalar", "n_valid", "mean", "std",
-                   "mean 95% CI", "q05", "median", "q95");
+        const bool u = s.physical_units;
+        fmt::print("{:<16}{} {:>8} {:>12} {:>12} {:>27} {:>12} {:>12} {:>12}\n", "scalar", u ? fmt::format(" {:<6}", "unit") : "",
+                   "n_valid", "mean", "std", "mean 95% CI", "q05", "median", "q95");
         for (const auto& x : s.scalars)
-            fmt::print("{:<16} {:>8} {:>12} {:>12} {:>27} {:>12} {:>12} {:>12}\n", x.name, x.n_valid, num(x.mean),
-                       num(x.std), "[" + num(x.ci_lo) + ", " + num(x.ci_hi) + "]", num(quantile_at(x, 0.05)),
+            fmt::print("{:<16}{} {:>8} {:>12} {:>12} {:>27} {:>12} {:>12} {:>12}\n", x.name,
+                       u ? fmt::format(" {:<6}", x.unit.empty() ? "1" : x.unit) : "", x.n_valid, num(x.mean), num(x.std),
+                       "[" + num(x.ci_lo) + ", " + num(x.ci_hi) + "]", num(quantile_at(x, 0.05)),
                        num(quantile_at(x, 0.5)), num(quantile_at(x, 0.95)));
         fmt::print("\n");
     }
@@ -275,11 +305,13 @@ void print_json(const Summary& s) {
     w.field("file", s.file).field("tribomc_version", s.version).field("git_commit", s.commit);
     w.field("design", s.design).field("seed", s.seed).field("n_samples", s.n_samples).field("n_ranks", s.n_ranks);
     w.field("complete", s.complete).field("wall_seconds", s.wall);
+    w.field("units", s.physical_units ? "physical" : "dimensionless");
     w.key("status").begin_object().field("ok", s.ok).field("failed", s.failed).field("not_run", s.pending).end_object();
     w.key("scalars").begin_object();
     for (const auto& x : s.scalars) {
         w.key(x.name).begin_object();
         w.field("n_valid", x.n_valid).field("mean", x.mean).field("std", x.std);
+        if (s.physical_units) w.field("unit", x.unit.empty() ? "1" : x.unit);
         w.key("mean_ci").begin_array().value(x.ci_lo).value(x.ci_hi).end_array();
         w.field("quantile_levels", x.levels).field("quantiles", x.quantiles);
         w.end_object();
@@ -335,11 +367,17 @@ void print_json(const Summary& s) {
 tribomc::cli::Registrar reg(40, [](CLI::App& app) {
     auto path = std::make_shared<std::string>();
     auto json = std::make_shared<bool>(false);
+    auto units = std::make_shared<std::string>("dimensionless");
     CLI::App* sub = app.add_subcommand("summary", "Print the statistics and rankings stored in a result file");
     sub->add_option("FILE", *path, "Result file of tribomc run (HDF5)")->required();
     sub->add_flag("--json", *json, "One JSON object on stdout instead of tables");
-    sub->callback([path, json] {
-        const Summary s = load(*path);
+    sub->add_option("--units", *units,
+                    "dimensionless (default) or physical: pressure in Pa, temperature rise in K, wear in m, time in s "
+                    "(a scene with [physical])")
+        ->check(CLI::IsMember({"dimensionless", "physical"}));
+    sub->callback([path, json, units] {
+        Summary s = load(*path);
+        if (*units == "physical") to_physical_units(s);
         if (*json) print_json(s);
         else print_tables(s);
         tribomc::cli::set_exit_code(tribomc::cli::kOk);
