@@ -7,6 +7,8 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "tribomc/ensemble/sampler.hpp"
+#include "tribomc/ensemble/target.hpp"
 #include "tribomc/model/errors.hpp"
 #include "tribomc/solver/result.hpp"
 #include "tribomc/uq/sensitivity.hpp"
@@ -389,6 +391,18 @@ std::vector<SummaryEntry> analysis_pass(hid_t f, const Layout& L, const io::Scen
         }
     }
     return out;
+}
+
+std::vector<SummaryEntry> bifurcation_entries(hid_t f) {
+    if (!io::has_attr(f, "scene")) return {};
+    const io::Scene scene = io::parse_scene(io::read_attr_string(f, "scene"), "the result file's scene attribute");
+    const Layout L = read_layout(f);
+    std::vector<AnalysisItem> items;
+    for (const auto& it : analysis_items(f, L, scene))
+        if (it.kind == AnalysisItem::Kind::Bifurcation) items.push_back(it);
+    if (items.empty()) return {};
+    const Sampler sampler(run_scene(scene));
+    return analysis_pass(f, L, scene, sampler.design(), items);
 }
 
 }  // namespace tribomc::ensemble

@@ -364,3 +364,59 @@ inputs = ["k"]
     CHECK(m.at("bifurcation/source")->s == std::vector<std::string>{"v_impact_max"});
     CHECK_THAT(m.at("bifurcation/v_impact")->d.back(), WithinAbs(3.0, 1e-12));
 }
+
+TEST_CASE("bifurcation_entries recomputes the diagram from the file alone, from /events once they exist") {
+    const std::string scene = R"(
+[uncertain.k]
+distribution = "uniform"
+lower = 0.9
+upper = 1.0
+[solver]
+horizon = 10.0
+[classify]
+window = 4.0
+[design]
+kind = "grid"
+points = [3]
+)";
+    const std::string path = write_file("grid_events.h5", scene, [&](double k, double* s, int& status, int& orbit) {
+        s[0] = 1.0;
+        s[1] = k;
+        status = 0;
+        orbit = kP1;
+    });
+    {
+        io::Handle f = io::open_file(path, false);
+        const auto e = bifurcation_entries(f);
+        const auto m = by_path(e);
+        CHECK(m.at("bifurcation/source")->s == std::vector<std::string>{"v_impact_max"});
+        CHECK(m.at("bifurcation/v_impact")->d.size() == 3);
+    }
+    {
+        // Sample s has impacts at tau = 1 (transient) and at 7, 8 (settled: window [6, 10]).
+        io::Handle f = io::open_file(path, true);
+        std::vector<std::int64_t> off = {0, 3, 6, 9};
+        std::vector<double> tau, vb;
+        std::vector<std::int8_t> kind;
+        for (int s = 0; s < 3; ++s)
+            for (double t : {1.0, 7.0, 8.0}) {
+                tau.push_back(t);
+                vb.push_back(-(t + 10.0 * s));
+                kind.push_back(static_cast<std::int8_t>(solver::EventKind::Impact));
+            }
+        io::write_vector(f, "events/offsets", off);
+        io::write_vector(f, "events/tau", tau);
+        io::write_vector(f, "events/v_before", vb);
+        io::Handle kt(H5Tenum_create(H5T_NATIVE_INT8), io::Handle::Kind::Datatype, "enum");
+        const std::int8_t v0 = 0;
+        H5Tenum_insert(kt, "impact", &v0);
+        io::Handle ds = io::create_dataset(f, "events/kind", kt, {9}, nullptr);
+        io::write_rows(ds, kt, 0, 9, kind.data());
+    }
+    io::Handle f = io::open_file(path, false);
+    const auto e = bifurcation_entries(f);
+    const auto m = by_path(e);
+    CHECK(m.at("bifurcation/source")->s == std::vector<std::string>{"events"});
+    CHECK(m.at("bifurcation/offsets")->i == std::vector<std::int64_t>{0, 2, 4, 6});
+    CHECK(m.at("bifurcation/v_impact")->d == std::vector<double>{7, 8, 17, 18, 27, 28});
+}

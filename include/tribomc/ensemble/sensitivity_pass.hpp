@@ -91,6 +91,10 @@ std::vector<double> settled_impact_speeds(std::span<const double> tau, std::span
 /// impacts of the classify window of each sample), else one point per sample, v_impact_max.
 /// X, status and orbit are the file's /inputs/values, /samples/status and /samples/orbit; failed
 /// samples keep their class and no velocities.
+/// The /bifurcation entries of a file (empty when its scene is not a one-input grid of the bush
+/// model), computed from the file alone: for a caller that assembles /events after the post-pass.
+std::vector<SummaryEntry> bifurcation_entries(hid_t f);
+
 Bifurcation bifurcation(hid_t f, const Layout& L, const io::Scene& scene, const uq::Design& design,
                         const std::vector<double>& X, const std::vector<std::int8_t>& status,
                         const std::vector<std::int8_t>& orbit);
