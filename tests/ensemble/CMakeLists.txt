@@ -26,7 +26,7 @@ add_test(NAME "ensemble: identical /inputs and /samples on 1, 2 and 3 ranks"
                  ${CMAKE_CURRENT_SOURCE_DIR}/scenes/repro.toml ${CMAKE_CURRENT_BINARY_DIR}/repro)
 add_test(NAME "ensemble: a 2-rank run killed with SIGKILL resumes to a bit-identical file"
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/kill_resume.sh $<TARGET_FILE:tribomc>
-                 ${CMAKE_CURRENT_SOURCE_DIR}/scenes/kill.toml ${CMAKE_CURRENT_BINARY_DIR}/kill 0.8)
+                 ${CMAKE_CURRENT_SOURCE_DIR}/scenes/kill.toml ${CMAKE_CURRENT_BINARY_DIR}/kill 0.3)
 set_tests_properties("ensemble: identical /inputs and /samples on 1, 2 and 3 ranks"
                      "ensemble: a 2-rank run killed with SIGKILL resumes to a bit-identical file"
                      PROPERTIES ENVIRONMENT "${TRIBOMC_TEST_ENV}" TIMEOUT 120)
@@ -37,7 +37,7 @@ add_test(NAME "ensemble: identical /events on 1, 2 and 3 ranks (outputs.events o
                  --set outputs.events=true --events-cap 25)
 add_test(NAME "ensemble: a run with events killed with SIGKILL, its staging cut, resumes to a bit-identical file"
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/kill_resume.sh $<TARGET_FILE:tribomc>
-                 ${CMAKE_CURRENT_SOURCE_DIR}/scenes/kill.toml ${CMAKE_CURRENT_BINARY_DIR}/kill_events 0.8
+                 ${CMAKE_CURRENT_SOURCE_DIR}/scenes/kill.toml ${CMAKE_CURRENT_BINARY_DIR}/kill_events 0.3
                  --set outputs.events=true)
 # Replay (`tribomc solve FILE.h5 --sample I --json`) against the file: closed-form mechanics, and
 # the default scene's heat and wear on the RK path (fewer samples).

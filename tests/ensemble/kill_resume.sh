@@ -7,6 +7,7 @@
 # (a torn last record and lost ones) before resuming: the finished rows that lose their record
 # must be computed again, and /events must also be bit-identical to the uninterrupted run's.
 #   usage: kill_resume.sh TRIBOMC SCENE WORKDIR [KILL_AFTER_SECONDS [RUN ARGS...]]
+# (KILL_AFTER_SECONDS counts from the moment 5 % of the rows are done.)
 set -euo pipefail
 bin=$1 scene=$2 dir=$3 after=${4:-1.5}
 shift $(( $# < 4 ? $# : 4 ))
@@ -17,13 +18,24 @@ mpiexec -n 2 "$bin" run "$scene" --out ref.h5 --quiet "$@"
 
 mpiexec -n 2 "$bin" run "$scene" --out part.h5 --quiet --max-chunk 16 "$@" &
 launcher=$!
-# Wait until the file exists and has at least one finished row, then a little more.
-for _ in $(seq 1 200); do
-  if [ -f part.h5 ] && /usr/bin/python3 -c "
-import h5py, sys
-with h5py.File('part.h5', 'r') as f: sys.exit(0 if (f['samples/status'][()] >= 0).any() else 1)" 2>/dev/null; then break; fi
-  sleep 0.05
-done
+# Wait (one polling process, every 20 ms, at most 20 s) until 5 % of the rows are done, then
+# KILL_AFTER_SECONDS more: the kill lands in the row phase however loaded the machine is.
+/usr/bin/python3 - <<'PY' || true
+import os, sys, time
+import h5py
+t_end = time.time() + 20
+while time.time() < t_end:
+    try:
+        if os.path.exists("part.h5"):
+            with h5py.File("part.h5", "r") as f:
+                st = f["samples/status"][()]
+                if (st >= 0).sum() >= 0.05 * st.size:
+                    sys.exit(0)
+    except (OSError, KeyError):
+        pass  # the file is being created
+    time.sleep(0.02)
+sys.exit(1)
+PY
 sleep "$after"
 ranks=$(pgrep -P "$launcher" -x tribomc || true)
 if [ -z "$ranks" ]; then echo "FAIL: the run ended before it could be killed (make the scene bigger)"; exit 1; fi
