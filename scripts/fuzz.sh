@@ -11,7 +11,7 @@
 # minimising by coverage) back into fuzz/corpus, which CI replays with the g++ build
 # (tests/hardening: "hardening: fuzz corpus replays ...").
 #
-# Environment: FUZZ_BUILD (default build-fuzz), FUZZ_MAX_LEN (default 4096 bytes),
+# Environment: FUZZ_BUILD (default build-fuzz), FUZZ_MAX_LEN (default 4096 bytes), FUZZ_SAVE_LEN,
 # FUZZ_NO_MERGE=1 to leave fuzz/corpus alone, FUZZ_JOBS (default 1: one job, one worker),
 # FUZZ_KEEP_GOING=1 to carry on after a crash (libFuzzer's fork mode).
 set -eu
@@ -20,6 +20,9 @@ root=$(cd "$(dirname "$0")/.." && pwd)
 build=${FUZZ_BUILD:-$root/build-fuzz}
 maxlen=${FUZZ_MAX_LEN:-4096}
 jobs=${FUZZ_JOBS:-1}
+# The saved corpus keeps inputs of at most FUZZ_SAVE_LEN bytes (default 512: ~400 files, ~200 KiB,
+# 90 % of the edges of a 4 KiB merge) so the repository and the CI replay stay small.
+savelen=${FUZZ_SAVE_LEN:-512}
 
 need=""
 command -v clang++ >/dev/null 2>&1 || need="$need clang"
@@ -69,7 +72,7 @@ if [ "${FUZZ_NO_MERGE:-0}" != 1 ]; then
   # Minimise: keep only inputs that add coverage, into a fresh fuzz/corpus.
   new=$build/corpus.min
   rm -rf "$new"; mkdir -p "$new"
-  "$build/scene_fuzz" -merge=1 -max_len="$maxlen" "$new" "$root/fuzz/corpus" "$work" "$build/seeds" 2>"$build/merge.log" || {
+  "$build/scene_fuzz" -merge=1 -max_len="$savelen" "$new" "$root/fuzz/corpus" "$work" "$build/seeds" 2>"$build/merge.log" || {
     echo "fuzz.sh: merge failed (see $build/merge.log)" >&2; exit 1; }
   rm -rf "$root/fuzz/corpus"; mv "$new" "$root/fuzz/corpus"
   echo "fuzz.sh: fuzz/corpus: $(ls "$root/fuzz/corpus" | wc -l) files, $(du -sk "$root/fuzz/corpus" | cut -f1) KiB" >&2

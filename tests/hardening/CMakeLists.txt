@@ -7,7 +7,8 @@
 add_executable(fuzz_scene_replay ${CMAKE_SOURCE_DIR}/fuzz/scene_fuzz.cpp ${CMAKE_SOURCE_DIR}/fuzz/replay_main.cpp)
 target_link_libraries(fuzz_scene_replay PRIVATE tribomc_io)
 add_test(NAME "hardening: the saved fuzz corpus replays through parse_scene with every property holding"
-         COMMAND fuzz_scene_replay ${CMAKE_SOURCE_DIR}/fuzz/corpus ${CMAKE_CURRENT_SOURCE_DIR}/regressions)
+         COMMAND fuzz_scene_replay ${CMAKE_SOURCE_DIR}/fuzz/corpus ${CMAKE_CURRENT_SOURCE_DIR}/regressions
+                 ${CMAKE_SOURCE_DIR}/ensembles ${CMAKE_CURRENT_SOURCE_DIR}/scenes)
 set_tests_properties("hardening: the saved fuzz corpus replays through parse_scene with every property holding"
                      PROPERTIES LABELS "hardening;io" TIMEOUT 300)
 

@@ -1,7 +1,7 @@
 #!/usr/bin/python3
 """Bad input at the command line, whole-program (issue 6 item 1; docs/hardening.md).
 
-Every case runs the built `tribomc` binary (`run` under `mpirun -q -n 2`) on a bad scene, a bad
+Every case (64) runs the built `tribomc` binary (`run` under `mpirun -q -n 2`) on a bad scene, a bad
 --set value, a bad option or a bad output path, and asserts what the issue asks of every one:
 
   * exit status 2;
@@ -74,7 +74,7 @@ FILES = {
     "beta.toml": '[uncertain.k]\ndistribution = "beta"\nalpha = 0.0\nbeta = 2.0\nlower = 0.9\nupper = 1.0\n',
     "triangular.toml": '[uncertain.k]\ndistribution = "triangular"\nlower = 0.9\nmode = 1.2\nupper = 1.0\n',
     "support.toml": '[uncertain.k]\ndistribution = "uniform"\nlower = 0.9\nupper = 1.2\n',
-    "grid3.toml": ISHIGAMI.replace('kind = "sobol"', 'kind = "grid"'),
+    "grid3.toml": ISHIGAMI.replace('kind = "sobol"', 'kind = "grid"\npoints = [4, 4, 4]'),
     "saltelli0.toml": BUSH + '[design]\nkind = "saltelli"\nsamples = 64\n',
     "corr-morris.toml": BUSH + UNIFORM_K + '[uncertain.eps]\ndistribution = "uniform"\nlower = 0.005\nupper = 0.02\n'
                         '[correlation]\nrank = [[1.0, 0.3], [0.3, 1.0]]\n[design]\nkind = "morris"\n',
@@ -112,13 +112,14 @@ CASES = [
     ("check", "triangular mode outside", ["T", "check", "triangular.toml"],
      ["uncertain.k.mode = 1.2", "0.9 <= mode <= 1"]),
     ("check", "support leaves the parameter range", ["T", "check", "support.toml"], ["uncertain.k.upper = 1.2", "k <= 1"]),
-    ("check", "grid design with 3 inputs", ["T", "check", "grid3.toml"], ['design.kind = "grid"', "1 to 2"]),
+    ("check", "grid design sweeping 3 inputs", ["T", "check", "grid3.toml"], ["design.points = [4, 4, 4]", "one or two entries"]),
+    ("check", "grid design sweeping an unknown input",
+     ["T", "check", "ishigami.toml", "--set", "design.kind=grid", "--set", 'design.inputs=["x1","x9"]'],
+     ['design.inputs[1] = "x9"', 'did you mean "x1"?']),
     ("check", "saltelli design without inputs", ["T", "check", "saltelli0.toml"], ['design.kind = "saltelli"', "0 uncertain"]),
     ("check", "correlation with a morris design", ["T", "check", "corr-morris.toml"], ["correlation", "morris"]),
     ("check", "sobol samples not a power of two", ["T", "check", "ishigami.toml", "--set", "design.samples=100"],
-     ["design.samples = 100", "power of two"],
-     {"xfail": "check accepts it, run rejects it: src/io/scene.cpp check_design() does not apply uq::Design's "
-               "size rule (sobol/saltelli-sobol samples a power of two)"}),
+     ["design.samples = 100", "power of two"]),
     ("check", "--set NaN", ["T", "check", "bush.toml", "--set", "model.eps=nan"], ["model.eps = nan", "eps >= 0"]),
     ("check", "--set unknown key", ["T", "check", "bush.toml", "--set", "model.kk=0.9"],
      ["model.kk = 0.9", "did you mean model.k?"]),
