@@ -93,7 +93,7 @@ vanished)
   wait $pid
   rc=$?
   end=$(date +%s.%N)
-  echo "--- stderr (exit $rc), folder removed $(echo "$gone - $start" | bc) s after the start, run ended $(echo "$end - $gone" | bc) s later:"
+  echo "--- stderr (exit $rc), folder removed $(awk "BEGIN{printf \"%.1f\", $gone - $start}") s after the start, run ended $(awk "BEGIN{printf \"%.1f\", $end - $gone}") s later:"
   cat err.txt; echo "---"
   if [ "$rc" -ne 0 ] && [ "$rc" -lt 128 ]; then ok "non-zero exit ($rc), not a signal"; else fail "exit $rc: expected 1..127"; fi
   grep -q "out/v.h5" err.txt && ok "the message names the file" || fail "the message names the file"
