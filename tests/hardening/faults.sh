@@ -83,7 +83,9 @@ disk-create | disk-finish)
 vanished)
   mkdir out
   start=$(date +%s.%N)
-  mpirun -q -n 2 "$bin" run "$scene" --set design.samples=12000 --out out/v.h5 --quiet 2>err.txt &
+  # TRIBOMC_TEST_SLOW_RANK0 (src/ensemble/run.cpp test hook): rank 0's first sample sleeps 4 s,
+  # so the run is still going when the folder goes, however fast the machine.
+  TRIBOMC_TEST_SLOW_RANK0=4 mpirun -q -n 2 -x TRIBOMC_TEST_SLOW_RANK0 "$bin" run "$scene" --out out/v.h5 --quiet 2>err.txt &
   pid=$!
   # Remove the folder once the file exists and rows are being written.
   for _ in $(seq 1 200); do [ -e out/v.h5 ] && break; sleep 0.05; done
