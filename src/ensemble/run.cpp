@@ -19,6 +19,7 @@
 #include "tribomc/ensemble/postpass.hpp"
 #include "tribomc/ensemble/result_file.hpp"
 #include "tribomc/ensemble/sampler.hpp"
+#include "tribomc/ensemble/sensitivity_pass.hpp"
 #include "tribomc/io/scene.hpp"
 #include "tribomc/model/errors.hpp"
 #include "tribomc/model/params.hpp"
@@ -320,6 +321,15 @@ void finish_file(const std::string& out, const Layout& L, const Accumulators& ac
     }
     write_entries(f, e);
     write_entries(f, post);
+    // The post-pass ran before /events existed: a bifurcation diagram (a one-input grid) is redone
+    // from the file, now with the settled impact speeds from /events (sensitivity_pass.hpp).
+    if (L.events) {
+        const std::vector<SummaryEntry> bif = bifurcation_entries(f);
+        if (!bif.empty()) {
+            io::unlink(f, "bifurcation");
+            write_entries(f, bif);
+        }
+    }
     const double previous = io::read_attr_double(f, "wall_seconds");
     io::write_attr(f, "wall_seconds", previous + wall_this_run);
     io::write_attr(f, "n_ranks", static_cast<std::int64_t>(n_ranks));

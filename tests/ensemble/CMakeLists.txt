@@ -49,6 +49,12 @@ add_test(NAME "ensemble: solve --sample replays three rows bit for bit with thei
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/replay.py $<TARGET_FILE:tribomc>
                  ${CMAKE_SOURCE_DIR}/ensembles/default.toml ${CMAKE_CURRENT_BINARY_DIR}/replay heat
                  --set design.samples=24)
+# The finish phase redoes /bifurcation from /events (settled impact speeds, not v_impact_max).
+add_test(NAME "ensemble: a k sweep with events on stores its bifurcation diagram from /events"
+         COMMAND sh -c "rm -f bif.h5 && mpiexec -n 2 $<TARGET_FILE:tribomc> run ${CMAKE_SOURCE_DIR}/ensembles/bifurcation-k.toml --out bif.h5 --quiet --set outputs.events=true --set design.points=81 && /usr/bin/python3 -c \"import h5py, numpy as np; f = h5py.File('bif.h5', 'r'); b = f['bifurcation']; o = b['offsets'][()]; assert b['source'][0] == b'events', b['source'][()]; assert o.size == 82 and o[-1] == b['v_impact'].shape[0] and o[-1] > 81, o; assert np.all(np.diff(o) >= 0); print('bifurcation from /events:', o[-1], 'settled impact speeds over 81 values of k')\""
+         WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+set_tests_properties("ensemble: a k sweep with events on stores its bifurcation diagram from /events"
+                     PROPERTIES ENVIRONMENT "${TRIBOMC_TEST_ENV}" TIMEOUT 60)
 set_tests_properties("ensemble: identical /events on 1, 2 and 3 ranks (outputs.events on, cap 25)"
                      "ensemble: a run with events killed with SIGKILL, its staging cut, resumes to a bit-identical file"
                      "ensemble: solve --sample replays three rows bit for bit with their /events (mechanics)"
