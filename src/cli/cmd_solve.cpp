@@ -16,6 +16,7 @@
 #include "tribomc/io/scene.hpp"
 #include "tribomc/io/physical_io.hpp"
 #include "tribomc/model/errors.hpp"
+#include "tribomc/model/test_models.hpp"
 #include "tribomc/solver/solve.hpp"
 
 namespace {
@@ -183,6 +184,33 @@ void write_h5(const std::string& path, const io::Scene& sc, const solver::Sample
     if (ec) throw ConfigError("--out", path, "a writable file path", ec.message());
 }
 
+// Replay of a test-model sample (Ishigami, g-function): the stored inputs in the model's order.
+void replay_test_model(const SolveArgs& a, const model::Params& p, const io::StoredSample& st) {
+    std::vector<double> xs;
+    for (const auto& name : model::test_model_inputs(p)) {
+        std::size_t k = 0;
+        while (k < st.names.size() && st.names[k] != name) ++k;
+        if (k == st.names.size()) throw ConfigError("--sample", std::to_string(a.sample), "a file with input " + name);
+        xs.push_back(st.inputs[k]);
+    }
+    const double y = model::test_model_output(p, xs);
+    const bool ok = std::isfinite(y);
+    if (a.json) {
+        io::JsonWriter w;
+        w.begin_object().field("status", ok ? "ok" : "failed").field("reason", ok ? "" : "non_finite_output");
+        w.key("inputs").begin_object();
+        for (std::size_t k = 0; k < st.names.size(); ++k) w.field(st.names[k], st.inputs[k]);
+        w.end_object().key("scalars").begin_object().field("y", y).end_object().end_object();
+        std::printf("%s\n", w.str().c_str());
+    } else {
+        std::printf("# %s sample %lld (test model)\n", a.input.c_str(), a.sample);
+        for (std::size_t k = 0; k < st.names.size(); ++k) std::printf("  %s = %.17g\n", st.names[k].c_str(), st.inputs[k]);
+        std::printf("scalars:\n  y %.17g\n", y);
+    }
+    std::fflush(stdout);
+    cli::set_exit_code(ok ? cli::kOk : cli::kSamplesFailed);
+}
+
 void run_solve(const SolveArgs& a) {
     io::Scene sc;
     solver::Problem pr;
@@ -194,6 +222,10 @@ void run_solve(const SolveArgs& a) {
         const auto st = io::read_stored_sample(a.input, a.sample);
         sc = io::parse_scene(st.scene, a.input + ":scene", a.sets);
         pr = sc.problem;
+        if (pr.params.kind != model::ModelKind::Bush) {  // a test model: y from its inputs, as the run does
+            replay_test_model(a, pr.params, st);
+            return;
+        }
         // Physical inputs (issue 7) are mapped through eq. 15 exactly as the run mapped them.
         const std::string why = io::sample_params(sc, st.names, st.inputs.data(), pr.params);
         if (!why.empty())
