@@ -17,6 +17,8 @@
 #include "tribomc/ensemble/accumulators.hpp"
 #include "tribomc/ensemble/events.hpp"
 #include "tribomc/ensemble/postpass.hpp"
+#include "tribomc/io/physical_h5.hpp"
+#include "tribomc/io/physical_io.hpp"
 #include "tribomc/ensemble/result_file.hpp"
 #include "tribomc/ensemble/sampler.hpp"
 #include "tribomc/ensemble/sensitivity_pass.hpp"
@@ -113,7 +115,7 @@ std::string read_text(const std::string& path) {
 /// model evaluated), into local row j of a RowBlock.
 class Evaluator {
 public:
-    Evaluator(const io::Scene& s, const std::vector<std::string>& inputs) : base_(s.problem), inputs_(inputs) {
+    Evaluator(const io::Scene& s, const std::vector<std::string>& inputs) : base_(s.problem), inputs_(inputs), scene_(&s) {
         test_model_ = s.problem.params.kind != model::ModelKind::Bush;
         outputs_ = io::output_names(s.problem.params.kind);
         if (test_model_) {
@@ -162,13 +164,20 @@ public:
             b.orbit[jj] = static_cast<std::int8_t>(failed ? solver::OrbitClass::failed : solver::OrbitClass::drifting);
         } else {
             solver::Problem p = base_;
-            for (std::size_t k = 0; k < inputs_.size(); ++k) model::set_param(p.params, inputs_[k], x[k]);
+            // Physical inputs (issue 7) are mapped through eq. 15 per sample; a row outside the
+            // map's domain (e.g. a normal Omega above V_min/R1) fails with its reason.
+            const std::string unmapped = io::sample_params(*scene_, inputs_, x, p.params);
             solver::SampleResult r;
-            try {
-                r = solver::solve(p);
-            } catch (const std::exception& e) {  // the solver should not throw; keep the run going
+            if (!unmapped.empty()) {
                 r.status = solver::Status::Failed;
-                r.reason = std::string("exception: ") + e.what();
+                r.reason = unmapped;
+            } else {
+                try {
+                    r = solver::solve(p);
+                } catch (const std::exception& e) {  // the solver should not throw; keep the run going
+                    r.status = solver::Status::Failed;
+                    r.reason = std::string("exception: ") + e.what();
+                }
             }
             failed = !r.ok();
             b.status[jj] = failed ? 1 : 0;
@@ -193,6 +202,7 @@ private:
     std::vector<std::string> inputs_, outputs_, series_;
     std::vector<double> grid_;
     std::vector<int> test_pos_;
+    const io::Scene* scene_ = nullptr;  // outlives the evaluator (run()'s scene)
     std::vector<solver::Event> events_;
     bool test_model_ = false;
     double slow_seconds_ = 0;
@@ -216,7 +226,7 @@ void print_progress(std::int64_t done, std::int64_t total, std::int64_t failed, 
 /// Rank 0, serial, after every rank closed the parallel file: reasons, /summary, attributes.
 void finish_file(const std::string& out, const Layout& L, const Accumulators& acc,
                  const std::vector<SummaryEntry>& post, bool test_model, double level, int n_ranks,
-                 double wall_this_run, bool stage_events, RunReport& rep) {
+                 double wall_this_run, bool stage_events, RunReport& rep, const io::Scene& scene) {
     io::Handle f = io::open_file(out, true);
     // /events from the staging files (a complete file resumed keeps the /events it has).
     if (stage_events) {
@@ -333,6 +343,10 @@ void finish_file(const std::string& out, const Layout& L, const Accumulators& ac
     const double previous = io::read_attr_double(f, "wall_seconds");
     io::write_attr(f, "wall_seconds", previous + wall_this_run);
     io::write_attr(f, "n_ranks", static_cast<std::int64_t>(n_ranks));
+    // A scene in physical units (issue 7): the scales as root attributes with units, and the
+    // mapped parameters of every row in /inputs_dimensionless (no-ops otherwise).
+    io::write_scales_h5(f, scene);
+    io::write_inputs_dimensionless_h5(f, scene);
     io::check(H5Fflush(f, H5F_SCOPE_GLOBAL), "H5Fflush");
     // Last: the file is complete only once every sample has a row and the post-pass is stored.
     io::write_attr(f, "complete", std::int64_t{1});
@@ -643,7 +657,8 @@ RunReport run_ensemble(MPI_Comm comm, const RunOptions& o) {
                 auto es = unpack(part);
                 post.insert(post.end(), es.begin(), es.end());
             }
-            finish_file(rep.out, L, acc, post, test_model, po.level, size, MPI_Wtime() - t_start, stage_events != 0, rep);
+            finish_file(rep.out, L, acc, post, test_model, po.level, size, MPI_Wtime() - t_start, stage_events != 0, rep,
+                        scene);
             // The file is complete: its staging files are no longer needed.
             if (L.events) std::filesystem::remove_all(events_staging_dir(rep.out));
         } catch (const std::exception& e) {
