@@ -83,6 +83,21 @@ private:
         theta_max_ = std::max(theta_max_, theta);
     }
     Branch branch_for(double v, double a) const { return fr_.branch(v, a > 0 ? +1 : (a < 0 ? -1 : 0)); }
+    /// The velocity levels that end slip on the current branch (kinks of eq. 17 and v = ω1), with
+    /// the direction they are reached from (+1 from below). Returns how many (1 or 2).
+    struct Level {
+        double level;
+        int dir;
+    };
+    int branch_levels(Level* out) const {
+        switch (br_) {
+            case Branch::A: out[0] = {fr_.v_low(), +1}; return 1;
+            case Branch::B: out[0] = {m_.omega1, +1}; out[1] = {fr_.v_low(), -1}; return 2;
+            case Branch::C: out[0] = {m_.omega1, -1}; out[1] = {fr_.v_high(), +1}; return 2;
+            case Branch::D: out[0] = {fr_.v_high(), -1}; return 1;
+        }
+        return 0;
+    }
 
     // ---- event consequences (shared by both paths) ----
     void handle(const Hit& h);
@@ -468,18 +483,9 @@ Hit Driver::cf_slip(double tmax) {
         fn[nf++] = {HitKind::StopPlus, 1.0, +1, true};
         fn[nf++] = {HitKind::StopMinus, -1.0, -1, true};
     }
-    switch (br_) {
-        case Branch::A: fn[nf++] = {HitKind::Level, fr_.v_low(), +1, false}; break;
-        case Branch::B:
-            fn[nf++] = {HitKind::Level, m_.omega1, +1, false};
-            fn[nf++] = {HitKind::Level, fr_.v_low(), -1, false};
-            break;
-        case Branch::C:
-            fn[nf++] = {HitKind::Level, m_.omega1, -1, false};
-            fn[nf++] = {HitKind::Level, fr_.v_high(), +1, false};
-            break;
-        case Branch::D: fn[nf++] = {HitKind::Level, fr_.v_high(), -1, false}; break;
-    }
+    Level lv[2];
+    const int nl = branch_levels(lv);
+    for (int i = 0; i < nl; ++i) fn[nf++] = {HitKind::Level, lv[i].level, lv[i].dir, false};
     const double phi0 = phi_;
     auto value = [&](const Fn& f, double d, double v) {
         if (f.phi) return f.dir > 0 ? (phi0 - 1.0) + d : (-1.0 - phi0) - d;
@@ -776,17 +782,8 @@ Hit Driver::rk_find_event(double ta, double tb, double phiref, double& te) {
             scan([&](double t) { return (phiref - 1.0) + rk_.dense_off(0, t); }, zv_, HitKind::StopPlus, 0, 0);
             scan([&](double t) { return (-1.0 - phiref) - rk_.dense_off(0, t); }, zv_, HitKind::StopMinus, 0, 0);
         }
-        struct Lv {
-            double level;
-            int dir;
-        } lv[2];
-        int nl = 0;
-        switch (br_) {
-            case Branch::A: lv[nl++] = {fr_.v_low(), +1}; break;
-            case Branch::B: lv[nl++] = {m_.omega1, +1}; lv[nl++] = {fr_.v_low(), -1}; break;
-            case Branch::C: lv[nl++] = {m_.omega1, -1}; lv[nl++] = {fr_.v_high(), +1}; break;
-            case Branch::D: lv[nl++] = {fr_.v_high(), -1}; break;
-        }
+        Level lv[2];
+        const int nl = branch_levels(lv);
         for (int i = 0; i < nl; ++i) {
             const double lev = lv[i].level;
             const int d = lv[i].dir;
