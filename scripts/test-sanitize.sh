@@ -18,7 +18,11 @@ cmake -S "$root" -B "$build" -DTRIBOMC_SANITIZE=ON -DTRIBOMC_BENCHMARKS=OFF \
       -DCMAKE_BUILD_TYPE=RelWithDebInfo >/dev/null
 cmake --build "$build" -j"$jobs"
 t1=$(date +%s)
-export ASAN_OPTIONS="detect_leaks=1:halt_on_error=1:abort_on_error=0:exitcode=86:strict_init_order=1:detect_stack_use_after_return=0:check_initialization_order=1"
+# fast_unwind_on_malloc=0: Open MPI's libraries have no frame pointers and it dlcloses its MCA
+# components at MPI_Finalize, so the fast unwinder records one frame in an unloaded module
+# ("<unknown module>", which GCC 12's LSan cannot suppress). The slow DWARF unwinder records the
+# whole allocation stack, whose libmpi/libopen-pal frames tests/lsan.supp then matches.
+export ASAN_OPTIONS="detect_leaks=1:halt_on_error=1:abort_on_error=0:exitcode=86:strict_init_order=1:detect_stack_use_after_return=0:check_initialization_order=1:fast_unwind_on_malloc=0:malloc_context_size=30"
 export UBSAN_OPTIONS="halt_on_error=1:print_stacktrace=1:exitcode=87"
 export LSAN_OPTIONS="suppressions=$root/tests/lsan.supp:print_suppressions=0"
 # Open MPI as root, more ranks than cores (also set per test; repeated here for scripts' mpiexec).
