@@ -26,18 +26,10 @@ import sys
 import h5py
 import numpy as np
 
-# Undefined statistics (no or one valid value) are written as NaN today:
-# src/ensemble/run.cpp finish_file() (mean/std/mean_ci, conditional/<class>/<scalar>/mean, std)
-# and src/ensemble/postpass.cpp (quantiles of an empty column). Fix: write a statistic only when
-# it is defined (mean, quantiles: n >= 1; std, mean_ci: n >= 2) and let n_valid / n say why.
-KNOWN = {
-    "summary/period/mean": "run.cpp finish_file: mean of 0 values",
-    "summary/period/std": "run.cpp finish_file: std of < 2 values",
-    "summary/period/mean_ci": "run.cpp finish_file: CI of < 2 values",
-    "summary/period/quantiles": "postpass.cpp: quantiles of an empty column",
-    "summary/conditional/*/period/mean": "run.cpp finish_file: conditional mean of 0 values",
-    "summary/conditional/*/period/std": "run.cpp finish_file: conditional std of < 2 values",
-}
+# Known non-finite datasets (glob -> the file to fix). Empty: undefined statistics (no or one
+# valid value) used to be written as NaN (src/ensemble/run.cpp finish_file, postpass.cpp); the
+# ensemble now leaves them out, so every check here is strict.
+KNOWN = {}
 # Two runs of the scene: as it is (a mix), and with k so low that no sample is periodic (every
 # period is NaN, so the period statistics have no data at all).
 SCENARIOS = [
