@@ -8,6 +8,7 @@
 #include "tribomc/cli/command.hpp"
 #include "tribomc/io/json.hpp"
 #include "tribomc/io/scene.hpp"
+#include "tribomc/model/errors.hpp"
 #include "tribomc/model/estimate.hpp"
 
 namespace {
@@ -22,6 +23,9 @@ struct EstimateArgs {
 
 void run_estimate(const EstimateArgs& a) {
     // Parameters: the paper's defaults with --set applied and validated like any scene.
+    for (const auto& kv : a.sets)
+        if (kv.rfind("model.", 0) != 0)
+            throw ConfigError("--set", kv, "model.NAME=VALUE only: the estimates depend on the model parameters alone");
     const io::Scene sc = io::parse_scene("[model]\n", "<estimate>", a.sets);
     const auto& p = sc.problem.params;
     if (a.x >= -1.0) {

@@ -240,6 +240,13 @@ void run_solve(const SolveArgs& a) {
     pr.effects.events = true;  // one trajectory: always the full event log
     if (!a.times.empty()) {
         pr.outputs.times = parse_times(a.times);
+        for (double t : pr.outputs.times)
+            if (t > pr.solver.horizon) {
+                char txt[32];
+                std::snprintf(txt, sizeof txt, "%g", t);
+                throw ConfigError("--times", txt,
+                                  "times within the horizon 0 <= t <= solver.horizon = " + format_number(pr.solver.horizon));
+            }
         pr.outputs.grid_points = 0;
         pr.outputs.series = {"phi", "v", "p", "theta", "wear"};  // --times: every series (DESIGN.md)
     }

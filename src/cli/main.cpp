@@ -2,6 +2,8 @@
 #include <gsl/gsl_errno.h>
 
 #include <algorithm>
+#include <cstdlib>
+#include <string>
 #include <cstdio>
 #include <exception>
 #include <vector>
@@ -43,9 +45,25 @@ int main(int argc, char** argv) {
     for (auto& e : r) e.setup(app);
     try {
         app.parse(argc, argv);
+    } catch (const CLI::CallForHelp& e) {
+        return app.exit(e);
+    } catch (const CLI::CallForAllHelp& e) {
+        return app.exit(e);
+    } catch (const CLI::CallForVersion& e) {
+        return app.exit(e);
     } catch (const CLI::ParseError& e) {
-        const int rc = app.exit(e);
-        return rc == 0 ? 0 : kBadInput;
+        // One line, like every other bad input: what CLI11 found, and where to look.
+        std::string msg = e.what();
+        for (char& c : msg)
+            if (c == '\n' || c == '\r') c = ' ';
+        while (!msg.empty() && msg.back() == ' ') msg.pop_back();
+        // Under mpirun every rank parses the same arguments: let only the first one say so.
+        const char* rank = std::getenv("OMPI_COMM_WORLD_RANK");
+        if (!rank) rank = std::getenv("PMIX_RANK");
+        if (!rank || std::string(rank) == "0")
+            std::fprintf(stderr, "error: %s (allowed: see tribomc %s --help)\n", msg.c_str(),
+                         app.get_subcommands().empty() ? "" : app.get_subcommands().front()->get_name().c_str());
+        return kBadInput;
     } catch (const tribomc::ConfigError& e) {
         std::fprintf(stderr, "error: %s\n", e.what());
         return kBadInput;

@@ -7,7 +7,7 @@
 namespace tribomc::model {
 
 OneImpactEstimate estimate_one_impact(double x, const Params& p) {
-    if (!(x > -1.0 - 1e-15 && x <= 1.0) || !std::isfinite(x))
+    if (!(x > -1.0 - 1e-15 && x < 1.0) || !std::isfinite(x))  // x = 1 is no orbit: τ20 = 0
         throw ConfigError("x", format_number(x), "-1 <= x < 1 for one impact per period, x < -1 for two");
     OneImpactEstimate e{};
     e.x = x;

@@ -972,6 +972,10 @@ SampleResult Driver::run() {
         init();
     }
     while (!failed_ && t_ < T_) {
+        if (R_.work.steps >= o_.max_steps) {  // the closed-form path's bound (the RK loop checks its own)
+            fail("step_cap: more than " + std::to_string(o_.max_steps) + " steps by tau = " + fmtd(t_));
+            break;
+        }
         Hit h;
         if (cf_) {
             switch (mode_) {

@@ -88,6 +88,7 @@ TEST_CASE("Estimate for x = -1 gives the paper's k and both period formulas", "[
         CHECK(ei.T_printed == Approx(printed[i]).margin(1e-6));
     }
     CHECK_THROWS_WITH(model::estimate_one_impact(1.5, p), Catch::Contains("x = 1.5"));
+    CHECK_THROWS_WITH(model::estimate_one_impact(1.0, p), Catch::Contains("x = 1"));  // τ20 = 0: no orbit
     const auto t2 = model::estimate_two_impacts(-2.0, p);
     CHECK(t2.tau10_printed == Approx(1.0));
     CHECK(t2.tau10_consistent == Approx(std::sqrt(2.0)));

@@ -7,7 +7,7 @@
 
 namespace tribomc::model {
 
-/// Type (i): one impact per period at φ = +1, turning point x ∈ (−1, 1].
+/// Type (i): one impact per period at φ = +1, turning point x ∈ [−1, 1).
 struct OneImpactEstimate {
     double x, tau20;          // τ20 = √(2(1 − x)), time from the turning point to the stop
     double k;                 // eq. 27: k = 1 − (2τ20/3)·ε
@@ -25,7 +25,7 @@ struct TwoImpactEstimate {
     double v0_printed, v0_consistent;  // eq. 30: φ(0) = −1, φ̇(0) = τ10 + (τ10/24)(8τ10ε + (12 + 3τ10²)ω0²)
 };
 
-/// Throws ConfigError("x") when x is outside (−1, 1] (one impact) or not < −1 (two impacts).
+/// Throws ConfigError("x") when x is outside [−1, 1) (one impact) or not < −1 (two impacts).
 OneImpactEstimate estimate_one_impact(double x, const Params& p);
 TwoImpactEstimate estimate_two_impacts(double x, const Params& p);
 
