@@ -410,6 +410,12 @@ RunReport run_ensemble(MPI_Comm comm, const RunOptions& o) {
                 throw ConfigError("--out", rep.out,
                                   "a path that does not exist yet, or --resume to continue the file, or --force to replace it",
                                   "file exists");
+            // --force replaces a result file, never anything else (a typo must not delete a scene).
+            if (exists && o.force && fs::is_directory(rep.out))
+                throw ConfigError("--out", rep.out, "an HDF5 result file to replace with --force", "a directory");
+            if (exists && o.force && !io::is_hdf5(rep.out))
+                throw ConfigError("--out", rep.out, "an HDF5 result file to replace with --force",
+                                  "not an HDF5 file, not replaced");
             if (exists && o.resume) {
                 if (!io::is_hdf5(rep.out))
                     throw ConfigError("--out", rep.out, "a result file of tribomc run", "not an HDF5 file");

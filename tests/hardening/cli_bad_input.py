@@ -162,12 +162,9 @@ CASES = [
     ("run", "--resume and --force together", ["RUN", "ishigami.toml", "--out", "result.h5", "--resume", "--force"],
      ["--resume", "--force"], {"same": ["result.h5"]}),
     ("run", "--force onto a file that is not a result", ["RUN", "ishigami.toml", "--out", "existing.h5", "--force"],
-     ["--out = existing.h5", "not"], {"same": ["existing.h5"],
-                                      "xfail": "DATA LOSS: --force deletes any file (even the scene): "
-                                               "src/ensemble/run.cpp should replace only HDF5 result files"}),
+     ["--out = existing.h5", "not"], {"same": ["existing.h5"]}),
     ("run", "--force onto a directory", ["RUN", "ishigami.toml", "--out", "emptydir", "--force"],
-     ["--out = emptydir", "directory"], {"xfail": "an empty directory is removed and replaced by the file: "
-                                                  "src/ensemble/run.cpp (fs::remove on a directory)"}),
+     ["--out = emptydir", "directory"]),
     ("run", "--out in a missing folder", ["RUN", "ishigami.toml", "--out", "no-dir/r.h5"], ["--out = no-dir/r.h5"],
      {"absent": ["no-dir"], "xfail": "exit 1, 'HDF5: creating no-dir/r.h5.tmp failed' from each rank: "
                                      "src/ensemble/run.cpp should check the folder and throw ConfigError"}),
