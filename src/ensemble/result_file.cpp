@@ -153,6 +153,8 @@ ParallelFile::~ParallelFile() {
     }
 }
 
+void ParallelFile::sync() { io::check(H5Fflush(file_, H5F_SCOPE_GLOBAL), "H5Fflush"); }
+
 void ParallelFile::close() {
     if (!file_.valid()) return;
     for (auto& h : scalars_) h.close();

@@ -10,6 +10,7 @@
 #include <filesystem>
 #include <fstream>
 #include <memory>
+#include <optional>
 #include <sstream>
 #include <stdexcept>
 #include <thread>
@@ -22,6 +23,7 @@
 #include "tribomc/ensemble/result_file.hpp"
 #include "tribomc/ensemble/sampler.hpp"
 #include "tribomc/ensemble/sensitivity_pass.hpp"
+#include "tribomc/ensemble/target.hpp"
 #include "tribomc/io/scene.hpp"
 #include "tribomc/model/errors.hpp"
 #include "tribomc/model/params.hpp"
@@ -223,6 +225,76 @@ void print_progress(std::int64_t done, std::int64_t total, std::int64_t failed, 
                  static_cast<long long>(failed));
 }
 
+/// The part of `todo` inside [lo, hi) (one target batch).
+IntervalSet restrict_to(const IntervalSet& todo, std::int64_t lo, std::int64_t hi) {
+    IntervalSet r;
+    for (const Chunk& c : todo.intervals()) {
+        const std::int64_t b = std::max(c.begin, lo), e = std::min(c.end, hi);
+        if (b < e) r.append(b, e);
+    }
+    return r;
+}
+
+struct TargetMeasure {
+    double width = 0;
+    std::int64_t failed = 0;  // failed rows among the measured ones
+};
+
+/// Rank 0, after a batch (every rank's rows synced): the target's width over rows [0, rows).
+/// The same statistics /summary and /sensitivity report: the mean's CI over the rows that count
+/// for the summary, the Wilson interval of a class probability (failed rows count, as in
+/// /summary/orbit), or the widest ST CI of the saltelli rows (failed rows NaN).
+TargetMeasure measure_target_width(const ParallelFile& pf, const Layout& L, const Sampler& sampler,
+                                   const io::Scene& scene, std::int64_t rows) {
+    const uq::TargetSpec& t = scene.target;
+    const std::size_t n = static_cast<std::size_t>(rows);
+    std::vector<std::int8_t> status(n), orbit(n);
+    std::vector<double> y(n, NAN);
+    int column = -1;
+    for (std::size_t c = 0; c < L.scalars.size(); ++c)
+        if (L.scalars[c] == t.output) column = static_cast<int>(c);
+    solver::OrbitClass cls{};
+    const bool is_class = t.output.rfind("orbit:", 0) == 0 && solver::parse_orbit_class(t.output.substr(6), cls);
+    if (column < 0 && !is_class)
+        throw ConfigError("design.target.output", t.output, "a scalar output of this scene or orbit:CLASS",
+                          "not an output of this scene");
+    for (std::int64_t r = 0; r < rows; r += kReadBlock) {
+        const std::int64_t m = std::min(kReadBlock, rows - r);
+        pf.read_status(r, m, status.data() + r);
+        pf.read_orbit(r, m, orbit.data() + r);
+        if (column >= 0) pf.read_scalar(column, r, m, y.data() + r);
+    }
+    TargetMeasure out;
+    for (std::size_t i = 0; i < n; ++i) {
+        if (status[i] == 1) ++out.failed;
+        if (is_class) y[i] = status[i] == 0 ? (orbit[i] == static_cast<std::int8_t>(cls) ? 1.0 : 0.0) : NAN;
+        else if (status[i] != 0) y[i] = NAN;
+    }
+    if (t.st_width > 0) {
+        uq::SobolOptions so;
+        so.bootstrap = scene.sensitivity.bootstrap;
+        so.level = scene.sensitivity.level;
+        so.seed = scene.design.seed;
+        out.width = st_ci_width(y, static_cast<int>(L.d()), so);
+        return out;
+    }
+    if (is_class) {
+        std::int64_t in = 0, total = 0;
+        for (std::size_t i = 0; i < n; ++i) {
+            if (status[i] < 0 || !sampler.counts_for_summary(static_cast<std::int64_t>(i))) continue;
+            ++total;
+            if (status[i] == 0 && y[i] == 1.0) ++in;
+        }
+        out.width = class_ci_halfwidth(in, total, scene.sensitivity.level);
+        return out;
+    }
+    uq::Moments mom;
+    for (std::size_t i = 0; i < n; ++i)
+        if (status[i] == 0 && sampler.counts_for_summary(static_cast<std::int64_t>(i))) mom.add(y[i]);
+    out.width = mean_ci_halfwidth(mom, scene.sensitivity.level);
+    return out;
+}
+
 /// Rank 0, serial, after every rank closed the parallel file: reasons, /summary, attributes.
 void finish_file(const std::string& out, const Layout& L, const Accumulators& acc,
                  const std::vector<SummaryEntry>& post, bool test_model, double level, int n_ranks,
@@ -330,6 +402,11 @@ void finish_file(const std::string& out, const Layout& L, const Accumulators& ac
         }
     }
     write_entries(f, e);
+    for (const SummaryEntry& p : post)
+        if (p.path.rfind("convergence/", 0) == 0) {
+            io::unlink(f, "convergence");  // a resumed target run measures its batches again
+            break;
+        }
     write_entries(f, post);
     // The post-pass ran before /events existed: a bifurcation diagram (a one-input grid) is redone
     // from the file, now with the settled impact speeds from /events (sensitivity_pass.hpp).
@@ -373,7 +450,10 @@ RunReport run_ensemble(MPI_Comm comm, const RunOptions& o) {
     err.share(comm);
     bcast_string(comm, text);
     const io::Scene scene = io::parse_scene(text, o.scene_path, o.sets);
-    const Sampler sampler(scene);
+    // A stop-on-target run ([design.target], target.hpp) allocates the rows of its whole budget and
+    // computes them batch by batch; without a target the plan is one batch of design.samples.
+    const TargetPlan plan = plan_target(scene);
+    const Sampler sampler(run_scene(scene));
     Evaluator eval(scene, sampler.names());
     const bool test_model = scene.problem.params.kind != model::ModelKind::Bush;
 
@@ -402,6 +482,7 @@ RunReport run_ensemble(MPI_Comm comm, const RunOptions& o) {
     // Events are staged and assembled unless the file is complete with /events already assembled
     // (a --resume of a finished file computes nothing and keeps them).
     int stage_events = L.events ? 1 : 0;
+    int complete_before = 0;  // --resume of a file that is already complete
     if (rank == 0) {
         try {
             namespace fs = std::filesystem;
@@ -423,6 +504,7 @@ RunReport run_ensemble(MPI_Comm comm, const RunOptions& o) {
                 if (!io::has_attr(f, "scene") || !io::has_attr(f, "seed") || !io::exists(f, "run/scalars"))
                     throw ConfigError("--out", rep.out, "a result file of tribomc run", "no scene attribute");
                 const FileInfo info = read_file_info(f);
+                complete_before = info.complete ? 1 : 0;
                 if (info.meta.scene != meta.scene)
                     throw ConfigError("--resume", rep.out, "a file made from the same scene and --set values",
                                       "the file's scene attribute differs from this scene");
@@ -493,8 +575,17 @@ RunReport run_ensemble(MPI_Comm comm, const RunOptions& o) {
     MPI_Bcast(&resumed, 1, MPI_INT64_T, 0, comm);
     MPI_Bcast(&run_id, 1, MPI_INT, 0, comm);
     MPI_Bcast(&stage_events, 1, MPI_INT, 0, comm);
+    MPI_Bcast(&complete_before, 1, MPI_INT, 0, comm);
     rep.resumed = resumed;
-    const std::int64_t to_do = L.n - resumed;
+    // A complete target run resumed: its unneeded batches stay "not yet run" (status −1) and its
+    // /convergence history is kept as it is.
+    if (plan.enabled && complete_before) todo = IntervalSet();
+    const bool measure_target = plan.enabled && !complete_before;
+    std::int64_t to_do = L.n - resumed;  // rows computed now (a target run may stop before its budget)
+    MPI_Bcast(&to_do, 1, MPI_INT64_T, 0, comm);
+    if (plan.enabled && complete_before) to_do = 0;
+    std::optional<TargetMonitor> monitor;
+    if (measure_target) monitor.emplace(scene.target, plan);
 
     // 3. Rows, on every rank.
     Accumulators acc(static_cast<int>(L.scalars.size()), kClasses);
@@ -541,15 +632,7 @@ RunReport run_ensemble(MPI_Comm comm, const RunOptions& o) {
             if (any) throw std::runtime_error(serr.kind ? serr.detail : "event staging failed on another rank");
         }
 
-        Scheduler sched(comm, todo, o.chunks);
         const double t_rows = steady_seconds();
-        if (rank == 0 && !o.quiet) {
-            sched.on_progress(
-                [&](std::int64_t done, std::int64_t failed) {
-                    print_progress(done, to_do, failed, steady_seconds() - t_rows);
-                },
-                o.progress_interval);
-        }
         // Rows are buffered per chunk (at most `cap` rows, bounded in bytes) and written when the
         // buffer is full or the chunk ends: a handful of independent writes per chunk.
         const std::int64_t row_bytes = 8 * (L.d() + nS + 1 + L.T() * static_cast<std::int64_t>(L.series.size())) +
@@ -558,43 +641,84 @@ RunReport run_ensemble(MPI_Comm comm, const RunOptions& o) {
         RowBlock block;
         std::vector<double> x(static_cast<std::size_t>(std::max<std::int64_t>(L.d(), 1)));
         std::vector<double> vals(static_cast<std::size_t>(nS));
-        std::int64_t done_since = 0, failed_since = 0;
-        double seconds_since = 0;
-        for (Chunk c = sched.next(); !c.empty(); c = sched.next(done_since, failed_since, seconds_since)) {
-            done_since = failed_since = 0;
-            seconds_since = 0;
-            // A block is written when it is full (cap rows) or has been open for flush_seconds,
-            // so a kill loses little work however slow the samples are.
-            for (std::int64_t b0 = c.begin; b0 < c.end; b0 += block.count) {
-                block.reset(L, b0, std::min(cap, c.end - b0));
-                const std::int64_t n = std::min(cap, c.end - b0);
-                const double tc = MPI_Wtime();
-                for (std::int64_t j = 0; j < n; ++j) {
-                    sampler.row(b0 + j, block.inputs.data() + j * L.d());
-                    const bool failed = eval(block.inputs.data() + j * L.d(), block, j, rank);
-                    if (stager) stager->add(b0 + j, eval.events());
-                    block.count = j + 1;
-                    if (failed) ++failed_rows;
-                    if (sampler.counts_for_summary(b0 + j)) {
-                        for (int s = 0; s < nS; ++s)
-                            vals[static_cast<std::size_t>(s)] = block.scalars[static_cast<std::size_t>(s)][static_cast<std::size_t>(j)];
-                        acc.add(block.status[static_cast<std::size_t>(j)], block.orbit[static_cast<std::size_t>(j)], vals.data());
-                    }
-                    if (rank == 0) sched.add_local_progress(1, failed ? 1 : 0);
-                    if (MPI_Wtime() - tc > kFlushSeconds) break;
-                }
-                // Workers report per chunk (rank 0 counted its samples one by one above).
-                done_since += block.count;
-                failed_since += std::count(block.status.begin(), block.status.begin() + block.count, std::int8_t{1});
-                compute_seconds += MPI_Wtime() - tc;
-                seconds_since += MPI_Wtime() - tc;
-                // The block's event logs reach the kernel before its rows' status does.
-                if (stager) stager->flush();
-                pf.write(block);
+        std::int64_t computed = 0, failed_earlier = 0;  // rank 0: rows of earlier batches, this run
+        // One scheduler per batch: the batch's rows are handed out, every rank finishes, and (with
+        // a target) rank 0 measures the width from the file before the next batch is allowed.
+        for (std::size_t bi = 0; bi < plan.batches.size(); ++bi) {
+            const IntervalSet batch =
+                plan.enabled ? restrict_to(todo, bi == 0 ? 0 : plan.rows(bi - 1), plan.rows(bi)) : todo;
+            Scheduler sched(comm, batch, o.chunks);
+            if (rank == 0 && !o.quiet) {
+                const std::int64_t before = computed, total = computed + batch.count(), failed0 = failed_earlier;
+                sched.on_progress(
+                    [&, before, total, failed0](std::int64_t done, std::int64_t failed) {
+                        print_progress(before + done, total, failed0 + failed, steady_seconds() - t_rows);
+                    },
+                    o.progress_interval);
             }
+            std::int64_t done_since = 0, failed_since = 0;
+            double seconds_since = 0;
+            for (Chunk c = sched.next(); !c.empty(); c = sched.next(done_since, failed_since, seconds_since)) {
+                done_since = failed_since = 0;
+                seconds_since = 0;
+                // A block is written when it is full (cap rows) or has been open for flush_seconds,
+                // so a kill loses little work however slow the samples are.
+                for (std::int64_t b0 = c.begin; b0 < c.end; b0 += block.count) {
+                    block.reset(L, b0, std::min(cap, c.end - b0));
+                    const std::int64_t n = std::min(cap, c.end - b0);
+                    const double tc = MPI_Wtime();
+                    for (std::int64_t j = 0; j < n; ++j) {
+                        sampler.row(b0 + j, block.inputs.data() + j * L.d());
+                        const bool failed = eval(block.inputs.data() + j * L.d(), block, j, rank);
+                        if (stager) stager->add(b0 + j, eval.events());
+                        block.count = j + 1;
+                        if (failed) ++failed_rows;
+                        if (sampler.counts_for_summary(b0 + j)) {
+                            for (int s = 0; s < nS; ++s)
+                                vals[static_cast<std::size_t>(s)] = block.scalars[static_cast<std::size_t>(s)][static_cast<std::size_t>(j)];
+                            acc.add(block.status[static_cast<std::size_t>(j)], block.orbit[static_cast<std::size_t>(j)], vals.data());
+                        }
+                        if (rank == 0) sched.add_local_progress(1, failed ? 1 : 0);
+                        if (MPI_Wtime() - tc > kFlushSeconds) break;
+                    }
+                    // Workers report per chunk (rank 0 counted its samples one by one above).
+                    done_since += block.count;
+                    failed_since += std::count(block.status.begin(), block.status.begin() + block.count, std::int8_t{1});
+                    compute_seconds += MPI_Wtime() - tc;
+                    seconds_since += MPI_Wtime() - tc;
+                    // The block's event logs reach the kernel before its rows' status does.
+                    if (stager) stager->flush();
+                    pf.write(block);
+                }
+            }
+            sched.finish();
+            const SchedulerStats& st = sched.stats();
+            sstats.chunks += st.chunks;
+            sstats.samples += st.samples;
+            sstats.wait_seconds += st.wait_seconds;
+            sstats.served += st.served;
+            computed += batch.count();
+            if (!monitor) continue;
+            // The batch is done on every rank: its rows are in the file, rank 0 measures, all agree.
+            pf.sync();
+            MPI_Barrier(comm);
+            int stop = 0;
+            if (rank == 0) {
+                const TargetMeasure m = measure_target_width(pf, L, sampler, scene, plan.rows(bi));
+                failed_earlier = m.failed;
+                stop = monitor->record(plan.batches[bi], m.width, MPI_Wtime() - t_start) ? 1 : 0;
+                if (!o.quiet)
+                    std::fprintf(stderr, "tribomc run: target %s: N = %lld, %s %.6g (goal %.6g)%s\n",
+                                 scene.target.output.c_str(), static_cast<long long>(plan.batches[bi]),
+                                 scene.target.st_width > 0 ? "widest ST CI" : "CI half-width", m.width,
+                                 monitor->goal(),
+                                 stop ? (monitor->met() ? ": met" : ": budget spent") : "");
+            }
+            MPI_Bcast(&stop, 1, MPI_INT, 0, comm);
+            if (stop) break;
         }
-        sched.finish();
-        sstats = sched.stats();
+        MPI_Bcast(&computed, 1, MPI_INT64_T, 0, comm);
+        to_do = computed;
         comm_seconds += sstats.wait_seconds;
         io_seconds = pf.write_seconds() + (stager ? stager->write_seconds() : 0.0);
         if (stager) staged_bytes = stager->bytes_written();
@@ -663,6 +787,10 @@ RunReport run_ensemble(MPI_Comm comm, const RunOptions& o) {
                 auto es = unpack(part);
                 post.insert(post.end(), es.begin(), es.end());
             }
+            if (monitor) {
+                const auto conv = monitor->entries();
+                post.insert(post.end(), conv.begin(), conv.end());
+            }
             finish_file(rep.out, L, acc, post, test_model, po.level, size, MPI_Wtime() - t_start, stage_events != 0, rep,
                         scene);
             // The file is complete: its staging files are no longer needed.
@@ -691,11 +819,12 @@ RunReport run_ensemble(MPI_Comm comm, const RunOptions& o) {
     std::int64_t failed_total = 0;
     MPI_Allreduce(&failed_rows, &failed_total, 1, MPI_INT64_T, MPI_SUM, comm);
     rep.failed = failed_total;
-    rep.ok = L.n - failed_total;
+    const std::int64_t rows_run = resumed + to_do;  // a target run stops before its budget
+    rep.ok = rows_run - failed_total;
     rep.exit_code = failed_total > 0 ? 3 : 0;
     if (rank == 0 && !o.quiet)
         std::fprintf(stderr, "tribomc run: %lld samples (%lld ok, %lld failed; %lld computed now) in %.3g s on %d rank%s -> %s\n",
-                     static_cast<long long>(L.n), static_cast<long long>(rep.ok), static_cast<long long>(rep.failed),
+                     static_cast<long long>(rows_run), static_cast<long long>(rep.ok), static_cast<long long>(rep.failed),
                      static_cast<long long>(to_do), rep.wall_seconds, size, size == 1 ? "" : "s", rep.out.c_str());
     if (rank == 0 && !o.quiet) {
         // Shares of the ranks' summed time in the row phase (compute + I/O + waiting for chunks).

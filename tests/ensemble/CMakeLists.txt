@@ -95,3 +95,10 @@ set_tests_properties("sensitivity: Ishigami and g-function through tribomc run g
 set_tests_properties("sensitivity: 95 % bootstrap CIs cover the analytic indices in at least 85 % of 32 seeds at N = 2^14"
                      "sensitivity: RMSE of the indices falls like N^-1/2 with a Monte Carlo base and faster with Sobol"
                      PROPERTIES ENVIRONMENT "${TRIBOMC_TEST_ENV}" TIMEOUT 1800 LABELS long)
+
+# Stop on a target ([design.target], issue 5 item 6): batches, widths recomputed from the file,
+# the stop rule, ranks 1/2/3, --resume, saltelli st_width and a class probability.
+add_test(NAME "ensemble: a [design.target] run grows in doubling batches and stops when the CI is narrow enough"
+         COMMAND ${_py3} ${CMAKE_CURRENT_SOURCE_DIR}/check_target.py $<TARGET_FILE:tribomc> ${CMAKE_CURRENT_BINARY_DIR}/target)
+set_tests_properties("ensemble: a [design.target] run grows in doubling batches and stops when the CI is narrow enough"
+                     PROPERTIES ENVIRONMENT "${TRIBOMC_TEST_ENV}" TIMEOUT 300)

@@ -92,6 +92,9 @@ public:
     void read_scalar(int column, std::int64_t row0, std::int64_t n, double* out) const;
     /// Seconds spent inside write() on this rank (the I/O share).
     double write_seconds() const { return write_seconds_; }
+    /// Collective: every rank's written rows are in the file for any rank to read (H5Fflush, i.e.
+    /// MPI_File_sync; at a point all ranks reach together, such as the end of a target batch).
+    void sync();
     /// Collective close (also done by the destructor).
     void close();
 
