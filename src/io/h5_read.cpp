@@ -1,6 +1,9 @@
 #include "tribomc/io/h5_read.hpp"
 
+#include <cerrno>
+#include <cstdio>
 #include <cstring>
+#include <filesystem>
 
 #include "tribomc/io/h5.hpp"
 #include "tribomc/model/errors.hpp"
@@ -9,8 +12,23 @@ namespace tribomc::io {
 
 bool is_result_file(const std::string& path) { return is_hdf5(path); }
 
+void require_hdf5_file(const std::string& path, const std::string& allowed) {
+    namespace fs = std::filesystem;
+    std::error_code ec;
+    const fs::file_status st = fs::status(path, ec);
+    if (!fs::exists(st)) throw ConfigError("FILE", path, allowed, ec && ec != std::errc::no_such_file_or_directory
+                                                                      ? ec.message() : "no such file");
+    if (fs::is_directory(st)) throw ConfigError("FILE", path, allowed, "is a directory");
+    if (std::FILE* fp = std::fopen(path.c_str(), "rb")) {
+        std::fclose(fp);
+    } else {
+        throw ConfigError("FILE", path, allowed, std::string("cannot be read: ") + std::strerror(errno));
+    }
+    if (!is_hdf5(path)) throw ConfigError("FILE", path, allowed, "not an HDF5 file");
+}
+
 StoredSample read_stored_sample(const std::string& path, std::int64_t index) {
-    if (!is_hdf5(path)) throw ConfigError("FILE", path, "an HDF5 result file of tribomc run", "not an HDF5 file");
+    require_hdf5_file(path);
     Handle f = open_file(path, false);
     if (!has_attr(f, "scene") || !exists(f, "inputs/values") || !exists(f, "samples/status"))
         throw ConfigError("FILE", path, "an HDF5 result file of tribomc run", "no scene attribute or /inputs");
@@ -19,7 +37,8 @@ StoredSample read_stored_sample(const std::string& path, std::int64_t index) {
     s.seed = read_attr_int(f, "seed");
     s.n_samples = read_attr_int(f, "n_samples");
     if (index < 0 || index >= s.n_samples)
-        throw ConfigError("--sample", std::to_string(index), "0 <= I < " + std::to_string(s.n_samples));
+        throw ConfigError("--sample", std::to_string(index), "0 <= I < " + std::to_string(s.n_samples),
+                          "no such sample in " + path);
     s.index = index;
     s.names = read_strings(f, "inputs/names");
     s.inputs.assign(s.names.size(), 0.0);

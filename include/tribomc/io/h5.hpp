@@ -2,8 +2,13 @@
 // 1-D and 2-D datasets. Used by the ensemble's result file and by replay; knows nothing of the
 // contract's names (that is include/tribomc/ensemble/result_file.hpp).
 //
-// Errors: every failed HDF5 call throws tribomc::io::H5Error naming the call and the object; the
-// HDF5 error stack printing is switched off by silence_errors() (we report, not HDF5).
+// Errors: every failed HDF5 call throws tribomc::io::H5Error with a one-line message that says
+// which operation, on which object of which file, and why (the innermost entry of HDF5's error
+// stack, read with H5Ewalk2), e.g.
+//   HDF5: creating file out/r.h5.tmp failed: No such file or directory
+//   HDF5: opening dataset /samples/orbit in r.h5 failed: Object not found (component not found)
+//   HDF5: writing rows 0 to 63 of /samples/status in r.h5 failed: File too large
+// HDF5's own printing of the stack is switched off by silence_errors() (we report, not HDF5).
 #pragma once
 
 #include <hdf5.h>
@@ -11,6 +16,7 @@
 #include <cstdint>
 #include <stdexcept>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace tribomc::io {
@@ -18,7 +24,27 @@ namespace tribomc::io {
 class H5Error : public std::runtime_error {
 public:
     using std::runtime_error::runtime_error;
+    H5Error(const std::string& message, std::string cause) : std::runtime_error(message), cause_(std::move(cause)) {}
+    /// The cause from HDF5's error stack ("No space left on device", "file exists", ...); empty
+    /// when HDF5 recorded none (a check of ours failed).
+    const std::string& cause() const { return cause_; }
+
+private:
+    std::string cause_;
 };
+
+/// The cause of the HDF5 call that just failed, from the calling thread's error stack, on one
+/// line: the system's error text when HDF5 recorded errno ("No such file or directory"), an MPI
+/// error string with the MPI call, else HDF5's minor message and the innermost description
+/// ("Not an HDF5 file: file signature not found"). "" when the stack is empty. Read it before
+/// any other HDF5 call: every API call clears the stack.
+std::string error_stack_cause();
+
+/// Throw H5Error "HDF5: WHAT [OBJECT] [in FILE] failed: CAUSE" for the call that just failed.
+/// `loc` (optional) is the object the call was made on: it names the file (H5Fget_name) and,
+/// with `path` relative to it, the object. Without `loc` the file is taken from the error stack
+/// when HDF5 recorded it there.
+[[noreturn]] void fail(const std::string& what, hid_t loc = H5I_INVALID_HID, const std::string& path = {});
 
 /// Turn off HDF5's automatic error-stack printing (once per process).
 void silence_errors();
@@ -28,7 +54,8 @@ class Handle {
 public:
     enum class Kind { File, Group, Dataset, Dataspace, Datatype, Attribute, Plist };
     Handle() = default;
-    Handle(hid_t id, Kind kind, const std::string& what);  // throws H5Error when id < 0
+    /// Throws H5Error (see fail()) when id < 0; loc/path name the object for the message.
+    Handle(hid_t id, Kind kind, const std::string& what, hid_t loc = H5I_INVALID_HID, const std::string& path = {});
     ~Handle();
     Handle(Handle&& o) noexcept;
     Handle& operator=(Handle&& o) noexcept;
@@ -44,8 +71,8 @@ private:
     Kind kind_ = Kind::Plist;
 };
 
-/// Throw H5Error("what") when status < 0.
-void check(herr_t status, const std::string& what);
+/// fail(what, loc, path) when status < 0.
+void check(herr_t status, const std::string& what, hid_t loc = H5I_INVALID_HID, const std::string& path = {});
 
 // Files -----------------------------------------------------------------------------------------
 Handle create_file(const std::string& path);                 // serial (sec2), truncates

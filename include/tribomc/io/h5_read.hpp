@@ -31,4 +31,10 @@ StoredSample read_stored_sample(const std::string& path, std::int64_t index);
 /// True when `path` is an HDF5 file (so `solve` can tell a result file from a scene).
 bool is_result_file(const std::string& path);
 
+/// Throw ConfigError("FILE", path, allowed, why) unless `path` is a readable HDF5 file; `why`
+/// says what is wrong: "no such file", "is a directory", the system's reason it cannot be read
+/// ("Permission denied"), or "not an HDF5 file".
+void require_hdf5_file(const std::string& path,
+                       const std::string& allowed = "an HDF5 result file of tribomc run");
+
 }  // namespace tribomc::io
