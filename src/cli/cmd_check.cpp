@@ -3,6 +3,7 @@
 // and output options, the uncertain inputs and the design (DESIGN.md "Command line").
 // Exit 0 when valid; a bad scene throws ConfigError, which main() turns into exit 2 with the
 // one-line message on stderr.
+#include <algorithm>
 #include <cstdio>
 #include <string>
 #include <vector>
@@ -27,7 +28,14 @@ void run_check(const CheckArgs& a) {
         std::printf("%s\n", w.str().c_str());
     } else {
         std::printf("# %s: valid scene; effective values (defaults filled in, --set applied)\n", s.origin.c_str());
-        std::printf("# %zu uncertain inputs, %lld runs planned\n\n", s.uncertain.size(), tribomc::io::planned_runs(s));
+        std::printf("# %zu uncertain inputs, %lld runs planned", s.uncertain.size(), tribomc::io::planned_runs(s));
+        if (s.target.enabled) {  // [design.target]: the first batch; the run doubles it within the budget
+            long long last = s.design.samples;
+            while (last <= s.target.budget / 2) last *= 2;
+            std::printf(" in the first batch, up to %lld with [design.target]",
+                        tribomc::io::planned_runs(s) / std::max(1L, s.design.samples) * last);
+        }
+        std::printf("\n\n");
         std::printf("%s", tribomc::io::effective_toml(s).c_str());
     }
     std::fflush(stdout);

@@ -365,6 +365,19 @@ void check_design(Scene& s, const toml::table& root) {
         if (t.budget < d.samples)
             throw ConfigError("design.target.budget", std::to_string(t.budget),
                               "budget >= design.samples = " + std::to_string(d.samples), "smaller than the first batch");
+        // Only a design whose row i does not depend on its size can grow in batches (the same rule
+        // as ensemble::plan_target, checked here so that `check` rejects what `run` would).
+        const bool growable = d.kind == uq::DesignKind::MC || d.kind == uq::DesignKind::Sobol || d.kind == uq::DesignKind::Saltelli;
+        if (!growable || d.replicates > 1)
+            throw ConfigError("design.target", kind + (d.replicates > 1 ? " with replicates = " + std::to_string(d.replicates) : ""),
+                              "design.kind = \"mc\", \"sobol\" or \"saltelli\" with replicates = 1",
+                              "only a design whose rows do not depend on its size can grow in batches");
+        // The file holds the whole budget's rows.
+        const long double per = d.kind == uq::DesignKind::Saltelli ? static_cast<long double>(dim) + 2 : 1;
+        if (static_cast<long double>(t.budget) * per > static_cast<long double>(kMaxRuns))
+            throw ConfigError("design.target.budget", std::to_string(t.budget), fmt::format("at most {} runs in total", kMaxRuns),
+                              fmt::format("design.kind = {} with {} inputs gives {:.0Lf} runs", kind, dim,
+                                          static_cast<long double>(t.budget) * per));
     }
 }
 

@@ -66,10 +66,9 @@ inputs = ["k", "gamma1"]
 rank = [[1.0, 0.3], [0.3, 1.0]]
 
 [design]
-kind = "lhs"
+kind = "sobol"
 samples = 256
 seed = 42
-replicates = 2
 
 [design.target]
 output = "theta_max"
@@ -372,8 +371,8 @@ TEST_CASE("The check JSON has params, effects, solver, design and uncertain", "[
     CHECK(j.find("\"solver\":{\"horizon\":50,\"path\":\"auto\",\"rtol\":1e-09,") != std::string::npos);
     CHECK(j.find("\"uncertain\":[{\"name\":\"omega0_sq\",\"distribution\":\"truncnormal\",\"lower\":0,\"upper\":null,"
                  "\"mean\":0.02,\"std\":0.01},{\"name\":\"k\",") != std::string::npos);
-    CHECK(j.find("\"design\":{\"kind\":\"lhs\",\"samples\":256,\"seed\":42,\"replicates\":2,") != std::string::npos);
-    CHECK(j.find("\"inputs\":3,\"runs\":512,\"target\":{\"output\":\"theta_max\",\"ci_halfwidth\":0.01,\"st_width\":0,"
+    CHECK(j.find("\"design\":{\"kind\":\"sobol\",\"samples\":256,\"seed\":42,\"replicates\":1,") != std::string::npos);
+    CHECK(j.find("\"inputs\":3,\"runs\":256,\"target\":{\"output\":\"theta_max\",\"ci_halfwidth\":0.01,\"st_width\":0,"
                  "\"budget\":4096}") != std::string::npos);
     CHECK(j.find("\"regime\":{\"inputs\":[\"k\",\"gamma1\"],\"bins\":[8,8]}") != std::string::npos);
 }
