@@ -15,6 +15,15 @@ Figures (each written when the file has the data for it; index.md lists what was
                            probability (/regime)
   bifurcation.png          impact speeds of the settled motion against the swept input (/bifurcation)
   convergence.png          CI width against N and wall time of a stop-on-target run (/convergence)
+
+A file of a scene with [physical] (root attribute units = "physical", issue 7) gets the histograms,
+the bands and a scalar table in physical units (Pa, K, m, s, ...): each sample is converted with its
+own scales (/inputs_dimensionless/<scale>, which differ from the nominal root attributes when an
+uncertain input enters them, e.g. Omega through f0 into t*). The bands convert each sample's series
+and its time axis (t = tau*t_star of that sample) and interpolate linearly onto a common time grid up
+to the shortest sample horizon; a file without per-sample scales (or one too big to hold its series
+in memory) gets the stored bands times the nominal scales, and the caption says so. Every PNG
+carries its axis labels in its "Description" text chunk. Files without scales stay dimensionless.
 Debian's python3 with h5py, numpy and matplotlib (Agg backend: no display needed).
 """
 import argparse
@@ -30,7 +39,68 @@ import numpy as np  # noqa: E402
 
 HIST_SCALARS = ["p_max", "theta_max", "wear_final"]
 BAND_SERIES = [("p", "contact pressure p"), ("theta", "surface temperature θ(1, τ)"), ("wear", "wear u^w")]
+BAND_PHYSICAL = {"p": "contact pressure P", "theta": "surface temperature rise T1(R1, t)", "wear": "wear depth U^w"}
 DPI = 80
+# Largest N*T of series converted sample by sample (doubles held at once); above it: nominal scales.
+MAX_SERIES_VALUES = 20_000_000
+
+# Result quantity -> (scale, unit); the physical value is scale * dimensionless value. Mirrors
+# model::result_unit (include/tribomc/model/physical.hpp); "Delta_phi/t_star" is an angular speed.
+UNITS = {
+    "p_max": ("P_star", "Pa"), "p_mean": ("P_star", "Pa"), "p_final": ("P_star", "Pa"), "p": ("P_star", "Pa"),
+    "theta_max": ("T_star", "K"), "theta_final": ("T_star", "K"), "theta": ("T_star", "K"),
+    "wear_final": ("U0", "m"), "wear": ("U0", "m"),
+    "period": ("t_star", "s"), "tau": ("t_star", "s"),
+    "v_impact_max": ("Delta_phi/t_star", "rad/s"), "v": ("Delta_phi/t_star", "rad/s"),
+    "phi": ("Delta_phi", "rad"), "impact_energy": ("E_star", "J/m"),
+}
+SCALE_NAMES = ["t_star", "P_star", "T_star", "U0", "V_star", "t_T", "V0", "f0", "Delta_phi", "E_star"]
+
+
+class Physical:
+    """The scales of a file of a scene with [physical]: nominal (root attributes) and, when the
+    file has them, per sample (/inputs_dimensionless/<scale>)."""
+
+    def __init__(self, f):
+        self.nominal = {n: float(f.attrs[n]) for n in SCALE_NAMES if n in f.attrs}
+        self.units = {n: _text(f.attrs[n + "_unit"]) for n in SCALE_NAMES if n + "_unit" in f.attrs}
+        g = f.get("inputs_dimensionless")
+        need = [n for n in SCALE_NAMES if n in self.nominal and np.isfinite(self.nominal[n])]
+        self.per_sample = g is not None and all(n in g for n in need)
+        self.rows = {n: g[n][()] for n in need} if self.per_sample else {}
+
+    def _scale(self, key, nominal):
+        src = self.nominal if nominal else self.rows
+        if key == "Delta_phi/t_star":
+            return src["Delta_phi"] / src["t_star"]
+        return src[key]
+
+    def factor(self, name, nominal=False):
+        """Scale of result `name`: per sample (an N array) unless nominal or the file has none."""
+        key, unit = UNITS[name]
+        return self._scale(key, nominal or not self.per_sample), unit
+
+
+def _text(x):
+    return x.decode() if isinstance(x, bytes) else str(x)
+
+
+def physical(f):
+    return Physical(f) if _text(f.attrs.get("units", b"")) == "physical" else None
+
+
+def summary_rows(f):
+    """Rows that /summary counts: ok rows that are draws of the input distribution (all rows of mc,
+    lhs, sobol, grid; the A and B blocks of saltelli, rows i with i mod (d+2) < 2; none of morris)."""
+    ok = f["samples/status"][()] == 0
+    design = _text(f.attrs.get("design", b""))
+    i = np.arange(ok.size)
+    if design == "saltelli":
+        d = f["inputs/names"].shape[0]
+        ok &= (i % (d + 2)) < 2
+    elif design == "morris":
+        ok &= False
+    return ok
 
 
 def strings(ds):
@@ -39,7 +109,9 @@ def strings(ds):
 
 def save(fig, out, name, made, caption):
     path = os.path.join(out, name)
-    fig.savefig(path, dpi=DPI, bbox_inches="tight")
+    # The axis labels in the PNG's text chunk: what a test (or a reader's script) can check.
+    labels = "; ".join(f"xlabel={ax.get_xlabel()} ylabel={ax.get_ylabel()}" for ax in fig.axes if ax.get_label() != "<colorbar>")
+    fig.savefig(path, dpi=DPI, bbox_inches="tight", metadata={"Description": labels})
     plt.close(fig)
     made.append((name, caption))
 
@@ -48,21 +120,34 @@ def fmt(x):
     return "-" if x is None or not np.isfinite(x) else f"{x:.4g}"
 
 
-def histograms(f, out, made):
+def histograms(f, out, made, ph=None):
     for s in HIST_SCALARS:
         base = f"summary/{s}"
         if f"{base}/histogram_edges" not in f:
             continue
         e, c = f[f"{base}/histogram_edges"][()], f[f"{base}/histogram_counts"][()]
+        mean = float(f[f"{base}/mean"][()]) if f"{base}/mean" in f else None
+        label, how = s, ""
+        if ph is not None and f"samples/{s}" in f:
+            # Each valid sample converted with its own scale, binned like /summary (same bin count).
+            fac, unit = ph.factor(s)
+            v = (f[f"samples/{s}"][()] * fac)[summary_rows(f)]
+            v = v[np.isfinite(v)]
+            if v.size:
+                c, e = np.histogram(v, bins=len(c), range=(v.min(), v.max()) if v.max() > v.min() else None)
+                mean = float(v.mean())
+            label = f"{s} [{unit}]"
+            how = (" Physical units: each sample converted with its own scale (/inputs_dimensionless)." if ph.per_sample
+                   else " Physical units: converted with the nominal scale (the file has no per-sample scales).")
         fig, ax = plt.subplots(figsize=(5, 3.2))
         ax.stairs(c, e, fill=True, alpha=0.6)
-        if f"{base}/mean" in f:
-            ax.axvline(float(f[f"{base}/mean"][()]), color="k", lw=1, label="mean")
+        if mean is not None:
+            ax.axvline(mean, color="k", lw=1, label="mean")
             ax.legend()
-        ax.set_xlabel(s)
+        ax.set_xlabel(label)
         ax.set_ylabel("samples")
         ax.set_title(f"{s}: {int(f[base + '/n_valid'][()])} valid samples")
-        save(fig, out, f"hist_{s}.png", made, f"Histogram of {s} over the valid samples of the design.")
+        save(fig, out, f"hist_{s}.png", made, f"Histogram of {label} over the valid samples of the design.{how}")
 
 
 def classes(f, out, made):
@@ -84,26 +169,76 @@ def classes(f, out, made):
     save(fig, out, "classes.png", made, "Probability of each orbit class that occurs, with 95 % Wilson intervals.")
 
 
-def bands(f, out, made):
+def physical_bands(f, ph, names):
+    """Per-sample conversion of the series `names`: each row's values times its own scale, its
+    time t = tau*t_star of that row, linearly interpolated onto a common time grid from the
+    latest start to the earliest end over the rows. Returns (t, {name: (mean, {level: q})}) or
+    None when the file has no per-sample scales or the series would not fit in memory."""
+    tau = f["series/tau"][()]
+    rows = summary_rows(f)
+    if not ph.per_sample or not rows.any() or rows.sum() * tau.size * 2 > MAX_SERIES_VALUES:
+        return None
+    ts = ph.rows["t_star"][rows]
+    t = np.linspace(tau[0] * ts.max(), tau[-1] * ts.min(), tau.size)
+    levels = (0.05, 0.25, 0.5, 0.75, 0.95)
+    out = {}
+    for n in names:
+        y = f[f"series/{n}"][()][rows]
+        fac = ph.factor(n)[0][rows]
+        z = np.empty((y.shape[0], t.size))
+        for i in range(y.shape[0]):
+            z[i] = np.interp(t / ts[i], tau, y[i]) * fac[i]
+        with np.errstate(all="ignore"):
+            out[n] = (np.nanmean(z, axis=0), {lv: np.nanquantile(z, lv, axis=0) for lv in levels})
+    return t, out
+
+
+def bands(f, out, made, ph=None):
     have = [(n, lab) for n, lab in BAND_SERIES if f"summary/series/{n}/mean" in f]
     if not have or "series/tau" not in f:
         return
     tau = f["series/tau"][()]
+    conv = physical_bands(f, ph, [n for n, _ in have]) if ph is not None else None
     fig, axes = plt.subplots(len(have), 1, figsize=(6, 2.2 * len(have)), sharex=True, squeeze=False)
     for ax, (n, lab) in zip(axes[:, 0], have):
-        g = f[f"summary/series/{n}"]
-        lv = list(np.round(g["quantile_levels"][()], 6))
-        q = g["quantiles"][()]
+        if conv is not None:  # per-sample conversion
+            x = conv[0]
+            mean, qd = conv[1][n]
+            lv, q = list(qd), [qd[k] for k in qd]
+            ylabel = f"{n} [{UNITS[n][1]}]"
+            lab = BAND_PHYSICAL[n]
+        else:
+            g = f[f"summary/series/{n}"]
+            lv = list(np.round(g["quantile_levels"][()], 6))
+            q = g["quantiles"][()]
+            mean = g["mean"][()]
+            x, ylabel = tau, n
+            if ph is not None:  # nominal scales: a positive constant commutes with mean and quantiles
+                fac, unit = ph.factor(n, nominal=True)
+                q, mean, x = q * fac, mean * fac, tau * ph.nominal["t_star"]
+                ylabel, lab = f"{n} [{unit}]", BAND_PHYSICAL[n]
         for lo, hi, a in ((0.05, 0.95, 0.2), (0.25, 0.75, 0.35)):
             if lo in lv and hi in lv:
-                ax.fill_between(tau, q[lv.index(lo)], q[lv.index(hi)], alpha=a, color="tab:blue",
+                ax.fill_between(x, q[lv.index(lo)], q[lv.index(hi)], alpha=a, color="tab:blue",
                                 label=f"{int(lo * 100)}-{int(hi * 100)} %")
-        ax.plot(tau, g["mean"][()], color="k", lw=1, label="mean")
-        ax.set_ylabel(n)
+        ax.plot(x, mean, color="k", lw=1, label="mean")
+        ax.set_ylabel(ylabel)
         ax.set_title(lab, fontsize=9)
     axes[0, 0].legend(fontsize=7, loc="best")
-    axes[-1, 0].set_xlabel("τ")
-    save(fig, out, "bands.png", made, "Mean and 25-75 % / 5-95 % bands over time of " + ", ".join(n for n, _ in have) + ".")
+    axes[-1, 0].set_xlabel("τ" if ph is None else "t [s]")
+    names = ", ".join(n for n, _ in have)
+    if ph is None:
+        how = ""
+    elif conv is not None:
+        how = (" Physical units, per sample: each sample's series times its own scales (/inputs_dimensionless) at its own"
+               " times t = τ·t*, linearly interpolated onto a common time grid up to the shortest sample horizon"
+               f" ({fmt(conv[0][-1])} s).")
+    else:
+        why = "the file has no per-sample scales" if not ph.per_sample else "its series are too large to convert per sample"
+        how = (f" Physical units with the NOMINAL scales ({why}): t = τ·t* with t* = {fmt(ph.nominal['t_star'])} s,"
+               f" P* = {fmt(ph.nominal['P_star'])} Pa, T* = {fmt(ph.nominal.get('T_star'))} K, U0 = {fmt(ph.nominal['U0'])} m;"
+               " exact only when no uncertain input enters the scales.")
+    save(fig, out, "bands.png", made, "Mean and 25-75 % / 5-95 % bands over time of " + names + "." + how)
 
 
 def bar_with_ci(ax, x, v, ci, width, label, color):
@@ -286,6 +421,26 @@ def tables(f):
             md.append(f"| {s} | {int(g['n_valid'][()])} | {fmt(float(g['mean'][()]))} | {fmt(std)} | "
                       f"[{fmt(ci[0])}, {fmt(ci[1])}] | {fmt(qq(0.05))} | {fmt(qq(0.5))} | {fmt(qq(0.95))} |")
         md.append("")
+    ph = physical(f)
+    if ph is not None and "run/scalars" in f:
+        md.append("In physical units" + (" (each sample converted with its own scales, /inputs_dimensionless):" if ph.per_sample
+                                           else " (nominal scales: the file has no per-sample scales):") + "\n")
+        md.append("| scalar | unit | n | mean | std | q05 | median | q95 |")
+        md.append("|---|---|---|---|---|---|---|---|")
+        rows = summary_rows(f)
+        for s in strings(f["run/scalars"]):
+            if s not in UNITS or f"samples/{s}" not in f:
+                continue
+            fac, unit = ph.factor(s)
+            v = (f[f"samples/{s}"][()] * fac)[rows]
+            v = v[np.isfinite(v)]
+            if v.size == 0:
+                md.append(f"| {s} | {unit} | 0 | - | - | - | - | - |")
+                continue
+            q05, q50, q95 = np.quantile(v, [0.05, 0.5, 0.95])
+            sd = float(v.std(ddof=1)) if v.size > 1 else None
+            md.append(f"| {s} | {unit} | {v.size} | {fmt(float(v.mean()))} | {fmt(sd)} | {fmt(q05)} | {fmt(q50)} | {fmt(q95)} |")
+        md.append("")
     if "summary/orbit/counts" in f:
         names = strings(f["summary/orbit/classes"])
         cnt, p, ci = f["summary/orbit/counts"][()], f["summary/orbit/probability"][()], f["summary/orbit/probability_ci"][()]
@@ -321,7 +476,11 @@ def main():
     os.makedirs(a.out, exist_ok=True)
     made = []
     with h5py.File(a.file, "r") as f:
-        for step in (histograms, classes, bands, sensitivity, regime, bifurcation, convergence):
+        ph = physical(f)
+        histograms(f, a.out, made, ph)
+        classes(f, a.out, made)
+        bands(f, a.out, made, ph)
+        for step in (sensitivity, regime, bifurcation, convergence):
             step(f, a.out, made)
         md = [f"# Report: {os.path.basename(a.file)}\n"] + tables(f)
     md.append("## Figures\n")

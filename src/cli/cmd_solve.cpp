@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <optional>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -48,12 +49,18 @@ std::vector<double> parse_times(const std::string& s) {
     return t;
 }
 
-void write_result_json(io::JsonWriter& w, const solver::Problem& pr, const solver::SampleResult& r) {
+// `phys`: the trajectory's physical values (a scene with [physical]: its nominal ones, or a
+// replayed sample's own), else nullptr. Adds `physical`, `scales`, `units` as `check --json` has
+// them (null without [physical]) and `scalars_physical` ({name: {value, unit}}: each scalar times
+// its scale, model::result_unit, at these values' scales).
+void write_result_json(io::JsonWriter& w, const solver::Problem& pr, const solver::SampleResult& r,
+                       const model::Physical* phys) {
     w.begin_object();
     w.key("params");
     io::write_params_json(w, pr.params);
     w.key("effects");
     io::write_effects_json(w, pr.effects);
+    io::write_physical_json(w, phys);
     w.field("status", r.ok() ? "ok" : "failed");
     w.field("reason", r.reason);
     w.key("events").begin_array();
@@ -80,6 +87,18 @@ void write_result_json(io::JsonWriter& w, const solver::Problem& pr, const solve
     for (int i = 0; i < solver::kScalarCount; ++i)
         w.field(solver::scalar_names()[static_cast<std::size_t>(i)], solver::get_scalar(r.scalars, i));
     w.end_object();
+    if (phys) {
+        const model::Scales sc = model::scales(*phys);
+        w.key("scalars_physical").begin_object();
+        for (int i = 0; i < solver::kScalarCount; ++i) {
+            const std::string name = solver::scalar_names()[static_cast<std::size_t>(i)];
+            const model::UnitScale u = model::result_unit(name, sc);
+            if (!u.known) continue;
+            w.key(name).begin_object().field("value", solver::get_scalar(r.scalars, i) * u.factor).field("unit", u.unit);
+            w.end_object();
+        }
+        w.end_object();
+    }
     w.key("work").begin_object();
     w.field("steps", r.work.steps).field("rejected_steps", r.work.rejected_steps).field("events", r.work.events);
     w.field("rhs_evals", r.work.rhs_evals).field("modes", r.work.modes).field("wall_seconds", r.work.wall_seconds);
@@ -216,6 +235,7 @@ void run_solve(const SolveArgs& a) {
     solver::Problem pr;
     std::string origin = a.input;
     const bool replay = a.sample >= 0;
+    std::optional<model::Physical> phys;  // [physical]: the values this trajectory ran at (issue 7)
     if (replay) {
         if (!io::is_result_file(a.input))
             throw ConfigError("FILE", a.input, "an HDF5 result file of `tribomc run` (with --sample)");
@@ -230,12 +250,14 @@ void run_solve(const SolveArgs& a) {
         const std::string why = io::sample_params(sc, st.names, st.inputs.data(), pr.params);
         if (!why.empty())
             throw ConfigError("--sample", std::to_string(a.sample), "a sample whose inputs map to a valid model", why);
+        phys = io::sample_physical(sc, st.names, st.inputs.data());
         origin = a.input + " sample " + std::to_string(a.sample);
     } else {
         if (io::is_result_file(a.input))
             throw ConfigError("--sample", "(missing)", "an index 0 <= I < N: replaying a result file needs --sample I");
         sc = io::load_scene(a.input, a.sets);
         pr = sc.problem;
+        phys = sc.physical;
     }
     pr.effects.events = true;  // one trajectory: always the full event log
     if (!a.times.empty()) {
@@ -254,7 +276,7 @@ void run_solve(const SolveArgs& a) {
     const auto r = solver::solve(pr);
     if (a.json) {
         io::JsonWriter w;
-        write_result_json(w, pr, r);
+        write_result_json(w, pr, r, phys ? &*phys : nullptr);
         std::printf("%s\n", w.str().c_str());
     } else {
         print_human(pr, r, origin);

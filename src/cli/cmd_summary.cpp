@@ -9,11 +9,16 @@
 #include <vector>
 
 #include "tribomc/cli/command.hpp"
+#include "tribomc/ensemble/sampler.hpp"
+#include "tribomc/ensemble/target.hpp"
 #include "tribomc/io/h5.hpp"
+#include "tribomc/io/h5_read.hpp"
 #include "tribomc/io/json.hpp"
 #include "tribomc/io/physical_h5.hpp"
 #include "tribomc/model/errors.hpp"
 #include "tribomc/model/physical.hpp"
+#include "tribomc/uq/stats.hpp"
+#include "tribomc/io/scene.hpp"
 
 namespace {
 
@@ -26,6 +31,15 @@ struct ScalarSummary {
     std::int64_t n_valid = 0;
     std::vector<double> levels, quantiles;
     std::string unit;  // --units physical: SI unit of the values (issue 7); empty: dimensionless
+    // --units physical: how the values were converted: "per_sample" (each row with its own
+    // scales), "nominal" (a file without per-sample scales), "none" (a quantity of unit 1).
+    std::string conversion;
+};
+
+// The range of one per-sample scale over the rows that count (--units physical).
+struct ScaleRange {
+    std::string name, unit;
+    double nominal = NAN, min = NAN, max = NAN;
 };
 
 struct Summary {
@@ -67,6 +81,8 @@ struct Summary {
     std::int64_t bif_samples = 0, bif_points = 0;
     std::optional<model::Scales> scales;  // root attributes of a scene with [physical] (issue 7)
     bool physical_units = false;          // --units physical applied
+    bool per_sample = false;              // ... with each row's own scales (/inputs_dimensionless/<scale>)
+    std::vector<ScaleRange> scale_ranges; // per-sample scales over the rows that count
 };
 
 double read_one(hid_t f, const std::string& p) {
@@ -76,7 +92,7 @@ double read_one(hid_t f, const std::string& p) {
 }
 
 Summary load(const std::string& path) {
-    if (!io::is_hdf5(path)) throw ConfigError("FILE", path, "an HDF5 result file of tribomc run", "not an HDF5 file");
+    io::require_hdf5_file(path);  // no such file, a directory, unreadable, not HDF5: one line, exit 2
     Handle f = io::open_file(path, false);
     if (!io::has_attr(f, "scene") || !io::exists(f, "samples/status"))
         throw ConfigError("FILE", path, "an HDF5 result file of tribomc run", "no scene attribute or /samples");
@@ -176,21 +192,105 @@ Summary load(const std::string& path) {
     return s;
 }
 
-// --units physical (issue 7): every scalar with a physical unit scaled by its nominal scale
-// (model::result_unit: p → P*, θ → T*, u^w → U0, period → t*). Linear maps commute with means,
-// standard deviations and quantiles, so the stored statistics convert exactly.
+// --units physical (issue 7). A scene's uncertain inputs may enter the scales (Omega → f0 → t*,
+// V*, E*; E1, nu1, U0, R1 → P*; ...), so every sample has its own: each row's value is converted
+// with its row's scales (/inputs_dimensionless/<scale>, written by the run's final phase) and the
+// statistics are computed again from the converted values, over the rows /summary counts (ok rows
+// that are draws of the input distribution: Sampler::counts_for_summary), with the same
+// estimators (uq: Student-t mean CI at sensitivity.level, type-7 quantiles at the stored levels).
+// A file without per-sample scales (written before they existed) is converted with its nominal
+// scales, which is exact only when no scale-defining input is uncertain; the output says so.
 void to_physical_units(Summary& s) {
     if (!s.scales)
         throw ConfigError("--units", "physical", "a result file of a scene with [physical] (root attribute units = \"physical\")",
                           "this file stores no scales: its scene is dimensionless");
+    struct Col {
+        const char* name;
+        double model::Scales::*member;
+        const char* unit;
+    };
+    const Col cols[] = {{"t_star", &model::Scales::t_star, "s"},   {"P_star", &model::Scales::P_star, "Pa"},
+                        {"T_star", &model::Scales::T_star, "K"},   {"U0", &model::Scales::U0, "m"},
+                        {"V_star", &model::Scales::V_star, "m/s"}, {"Delta_phi", &model::Scales::Delta_phi, "rad"},
+                        {"E_star", &model::Scales::E_star, "J/m"}};
+    for (const auto& c : cols) s.scale_ranges.push_back({c.name, c.unit, (*s.scales).*(c.member), INFINITY, -INFINITY});
+    Handle f = io::open_file(s.file, false);
+    s.per_sample = io::has_sample_scales_h5(f);
+    s.physical_units = true;
+    if (!s.per_sample) {
+        for (auto& x : s.scalars) {
+            const model::UnitScale u = model::result_unit(x.name, *s.scales);
+            if (!u.known) continue;
+            for (double* v : {&x.mean, &x.std, &x.ci_lo, &x.ci_hi}) *v *= u.factor;
+            for (double& q : x.quantiles) q *= u.factor;
+            x.unit = u.unit;
+            x.conversion = u.unit == "1" ? "none" : "nominal";
+        }
+        return;
+    }
+    const io::Scene scene = io::parse_scene(s.scene, s.file + ":scene");
+    const ensemble::Sampler sampler(ensemble::run_scene(scene));
+    const double level = scene.sensitivity.level;
+    const std::int64_t N = s.n_samples;
+    std::vector<char> counts(static_cast<std::size_t>(N), 0);
+    const std::int64_t B = 1 << 14;
+    {
+        Handle ds = io::open_dataset(f, "samples/status");
+        std::vector<std::int8_t> st(static_cast<std::size_t>(B));
+        for (std::int64_t r = 0; r < N; r += B) {
+            const std::int64_t n = std::min(B, N - r);
+            io::read_rows(ds, H5T_NATIVE_INT8, r, n, st.data());
+            for (std::int64_t j = 0; j < n; ++j)
+                counts[static_cast<std::size_t>(r + j)] =
+                    st[static_cast<std::size_t>(j)] == 0 && (r + j >= sampler.rows() || sampler.counts_for_summary(r + j));
+        }
+    }
+    // The scales' ranges over the rows that count.
+    for (std::int64_t r = 0; r < N; r += B) {
+        const std::int64_t n = std::min(B, N - r);
+        const std::vector<model::Scales> sc = io::read_sample_scales_h5(f, r, n);
+        for (std::int64_t j = 0; j < n; ++j) {
+            if (!counts[static_cast<std::size_t>(r + j)]) continue;
+            for (std::size_t k = 0; k < std::size(cols); ++k) {
+                const double v = sc[static_cast<std::size_t>(j)].*(cols[k].member);
+                if (std::isnan(v)) continue;
+                s.scale_ranges[k].min = std::min(s.scale_ranges[k].min, v);
+                s.scale_ranges[k].max = std::max(s.scale_ranges[k].max, v);
+            }
+        }
+    }
     for (auto& x : s.scalars) {
         const model::UnitScale u = model::result_unit(x.name, *s.scales);
         if (!u.known) continue;
-        for (double* v : {&x.mean, &x.std, &x.ci_lo, &x.ci_hi}) *v *= u.factor;
-        for (double& q : x.quantiles) q *= u.factor;
         x.unit = u.unit;
+        if (u.unit == "1") {  // counts and fractions: nothing to convert
+            x.conversion = "none";
+            continue;
+        }
+        x.conversion = "per_sample";
+        // One column of converted values of the rows that count (as the post-pass holds one).
+        std::vector<double> v, buf(static_cast<std::size_t>(B));
+        Handle ds = io::open_dataset(f, "samples/" + x.name);
+        for (std::int64_t r = 0; r < N; r += B) {
+            const std::int64_t n = std::min(B, N - r);
+            io::read_rows(ds, H5T_NATIVE_DOUBLE, r, n, buf.data());
+            const std::vector<model::Scales> sc = io::read_sample_scales_h5(f, r, n);
+            for (std::int64_t j = 0; j < n; ++j)
+                if (counts[static_cast<std::size_t>(r + j)])
+                    v.push_back(buf[static_cast<std::size_t>(j)] *
+                                model::result_unit(x.name, sc[static_cast<std::size_t>(j)]).factor);
+        }
+        const uq::Moments m = uq::moments(v);
+        x.n_valid = static_cast<std::int64_t>(m.count);
+        x.mean = m.count > 0 ? m.mean : NAN;
+        x.std = m.stddev();
+        const uq::Interval ci = uq::mean_ci(m, level);
+        x.ci_lo = ci.lo;
+        x.ci_hi = ci.hi;
+        const std::vector<double> sorted = uq::sorted_without_nan(v);
+        if (sorted.empty()) x.quantiles.assign(x.levels.size(), NAN);
+        else if (!x.levels.empty()) x.quantiles = uq::quantiles_sorted(sorted, x.levels);
     }
-    s.physical_units = true;
 }
 
 std::string num(double x) { return std::isfinite(x) ? fmt::format("{:.6g}", x) : std::string("-"); }
@@ -206,11 +306,21 @@ void print_tables(const Summary& s) {
     fmt::print("{}: tribomc {} ({}), design {}, seed {}, {} samples, {} ranks, {:.3g} s, {}\n", s.file, s.version,
                s.commit, s.design, s.seed, s.n_samples, s.n_ranks, s.wall, s.complete ? "complete" : "INCOMPLETE");
     fmt::print("samples: {} ok, {} failed, {} not run\n\n", s.ok, s.failed, s.pending);
-    if (s.physical_units)
-        fmt::print("physical units, nominal scales: t_star = {} s, P_star = {} Pa, T_star = {} K, U0 = {} m, V_star = {} m/s"
-                   "\n(per-sample scales: /inputs_dimensionless/t_star, P_star)\n\n",
+    if (s.physical_units) {
+        fmt::print("physical units, nominal scales: t_star = {} s, P_star = {} Pa, T_star = {} K, U0 = {} m, V_star = {} m/s\n",
                    num(s.scales->t_star), num(s.scales->P_star), num(s.scales->T_star), num(s.scales->U0),
                    num(s.scales->V_star));
+        if (s.per_sample) {
+            fmt::print("each sample converted with its own scales (/inputs_dimensionless/<scale>); statistics of the converted values\n");
+            for (const auto& r : s.scale_ranges)
+                if (std::isfinite(r.min) && r.max > r.min)
+                    fmt::print("  {:<10} varies over the samples: [{}, {}] {}\n", r.name, num(r.min), num(r.max), r.unit);
+        } else {
+            fmt::print("converted with the NOMINAL scales: this file has no per-sample scales (/inputs_dimensionless/<scale>);\n"
+                       "exact only when no uncertain input enters the scales\n");
+        }
+        fmt::print("\n");
+    }
     if (!s.scalars.empty()) {
         const bool u = s.physical_units;
         fmt::print("{:<16}{} {:>8} {:>12} {:>12} {:>27} {:>12} {:>12} {:>12}\n", "scalar", u ? fmt::format(" {:<6}", "unit") : "",
@@ -306,12 +416,22 @@ void print_json(const Summary& s) {
     w.field("design", s.design).field("seed", s.seed).field("n_samples", s.n_samples).field("n_ranks", s.n_ranks);
     w.field("complete", s.complete).field("wall_seconds", s.wall);
     w.field("units", s.physical_units ? "physical" : "dimensionless");
+    if (s.physical_units) {
+        w.field("conversion", s.per_sample ? "per_sample" : "nominal");
+        w.key("scales").begin_object();
+        for (const auto& r : s.scale_ranges) {
+            w.key(r.name).begin_object().field("unit", r.unit).field("nominal", r.nominal);
+            w.field("min", std::isfinite(r.min) ? r.min : NAN).field("max", std::isfinite(r.max) ? r.max : NAN).end_object();
+        }
+        w.end_object();
+    }
     w.key("status").begin_object().field("ok", s.ok).field("failed", s.failed).field("not_run", s.pending).end_object();
     w.key("scalars").begin_object();
     for (const auto& x : s.scalars) {
         w.key(x.name).begin_object();
         w.field("n_valid", x.n_valid).field("mean", x.mean).field("std", x.std);
-        if (s.physical_units) w.field("unit", x.unit.empty() ? "1" : x.unit);
+        if (s.physical_units)
+            w.field("unit", x.unit.empty() ? "1" : x.unit).field("conversion", x.conversion.empty() ? "none" : x.conversion);
         w.key("mean_ci").begin_array().value(x.ci_lo).value(x.ci_hi).end_array();
         w.field("quantile_levels", x.levels).field("quantiles", x.quantiles);
         w.end_object();

@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <limits>
+#include <stdexcept>
 #include <vector>
 
 #include "tribomc/io/h5.hpp"
@@ -46,6 +47,15 @@ std::optional<model::Scales> read_scales_h5(hid_t file) {
     return sc;
 }
 
+// The per-sample scale columns: every root scale whose nominal value is defined (T*, t_T need
+// the heat group; a scene without it has neither, on any row).
+std::vector<const Attr*> sample_scale_columns(const model::Scales& nominal) {
+    std::vector<const Attr*> v;
+    for (const auto& a : kAttrs)
+        if (!std::isnan(nominal.*(a.member))) v.push_back(&a);
+    return v;
+}
+
 void write_inputs_dimensionless_h5(hid_t file, const Scene& s) {
     if (!s.physical) return;
     const std::vector<std::string> out_names = dimensionless_input_names(s);
@@ -59,24 +69,27 @@ void write_inputs_dimensionless_h5(hid_t file, const Scene& s) {
     } else if (has_attr(file, "n_samples")) {
         N = read_attr_int(file, "n_samples");
     }
+    const std::vector<const Attr*> cols = sample_scale_columns(*nominal_scales(s));
+    const auto nc = cols.size();
     unlink(file, "inputs_dimensionless");
     Handle g = create_group(file, "inputs_dimensionless");
     write_strings(g, "names", out_names);
     Handle vals = create_dataset(g, "values", H5T_IEEE_F64LE, {static_cast<hsize_t>(N), static_cast<hsize_t>(m)}, &kNaN);
-    Handle ts = create_dataset(g, "t_star", H5T_IEEE_F64LE, {static_cast<hsize_t>(N)}, &kNaN);
-    Handle ps = create_dataset(g, "P_star", H5T_IEEE_F64LE, {static_cast<hsize_t>(N)}, &kNaN);
-    write_attr(ts, "unit", std::string("s"));
-    write_attr(ps, "unit", std::string("Pa"));
+    std::vector<Handle> cs;
+    for (const Attr* a : cols) {
+        cs.push_back(create_dataset(g, a->name, H5T_IEEE_F64LE, {static_cast<hsize_t>(N)}, &kNaN));
+        write_attr(cs.back(), "unit", std::string(a->unit));
+    }
     Handle in;
     if (d > 0) in = open_dataset(file, "inputs/values");
     const std::int64_t B = 4096;
-    std::vector<double> x, y, t, p;
+    std::vector<double> x, y, c;
     for (std::int64_t r0 = 0; r0 < N; r0 += B) {
         const std::int64_t n = std::min(B, N - r0);
+        const auto un = static_cast<std::size_t>(n);
         x.assign(static_cast<std::size_t>(n * d), kNaN);
         y.assign(static_cast<std::size_t>(n * m), kNaN);
-        t.assign(static_cast<std::size_t>(n), kNaN);
-        p.assign(static_cast<std::size_t>(n), kNaN);
+        c.assign(nc * un, kNaN);  // column-major: scale k of row j at k*n + j
         if (d > 0) read_rows(in, H5T_NATIVE_DOUBLE, r0, n, x.data());
         for (std::int64_t j = 0; j < n; ++j) {
             const double* row = x.data() + j * d;
@@ -85,20 +98,36 @@ void write_inputs_dimensionless_h5(hid_t file, const Scene& s) {
             if (!run) continue;
             model::Params q;
             if (!sample_params(s, in_names, row, q).empty()) continue;
-            model::Physical ph = *s.physical;
-            for (std::int64_t k = 0; k < d; ++k)
-                if (model::is_physical_name(in_names[static_cast<std::size_t>(k)]))
-                    model::set_physical(ph, in_names[static_cast<std::size_t>(k)], row[k]);
-            const model::Scales sc = model::scales(ph);
-            t[static_cast<std::size_t>(j)] = sc.t_star;
-            p[static_cast<std::size_t>(j)] = sc.P_star;
-            for (std::int64_t c = 0; c < m; ++c)
-                y[static_cast<std::size_t>(j * m + c)] = model::get_param(q, out_names[static_cast<std::size_t>(c)]);
+            const model::Scales sc = model::scales(*sample_physical(s, in_names, row));
+            for (std::size_t k = 0; k < nc; ++k) c[k * un + static_cast<std::size_t>(j)] = sc.*(cols[k]->member);
+            for (std::int64_t col = 0; col < m; ++col)
+                y[static_cast<std::size_t>(j * m + col)] = model::get_param(q, out_names[static_cast<std::size_t>(col)]);
         }
         if (m > 0) write_rows(vals, H5T_NATIVE_DOUBLE, r0, n, y.data());
-        write_rows(ts, H5T_NATIVE_DOUBLE, r0, n, t.data());
-        write_rows(ps, H5T_NATIVE_DOUBLE, r0, n, p.data());
+        for (std::size_t k = 0; k < nc; ++k) write_rows(cs[k], H5T_NATIVE_DOUBLE, r0, n, c.data() + k * un);
     }
+}
+
+bool has_sample_scales_h5(hid_t file) {
+    const auto nominal = read_scales_h5(file);
+    if (!nominal) return false;
+    for (const Attr* a : sample_scale_columns(*nominal))
+        if (!exists(file, std::string("inputs_dimensionless/") + a->name)) return false;
+    return true;
+}
+
+std::vector<model::Scales> read_sample_scales_h5(hid_t file, std::int64_t row0, std::int64_t n) {
+    const auto nominal = read_scales_h5(file);
+    if (!nominal || !has_sample_scales_h5(file))
+        throw std::runtime_error("read_sample_scales_h5: the file has no per-sample scales (/inputs_dimensionless)");
+    std::vector<model::Scales> out(static_cast<std::size_t>(n), *nominal);
+    std::vector<double> buf(static_cast<std::size_t>(n));
+    for (const Attr* a : sample_scale_columns(*nominal)) {
+        Handle ds = open_dataset(file, std::string("inputs_dimensionless/") + a->name);
+        if (n > 0) read_rows(ds, H5T_NATIVE_DOUBLE, row0, n, buf.data());
+        for (std::size_t j = 0; j < out.size(); ++j) out[j].*(a->member) = buf[j];
+    }
+    return out;
 }
 
 }  // namespace tribomc::io

@@ -209,6 +209,14 @@ std::string sample_params(const Scene& s, const std::vector<std::string>& names,
     return model::try_apply_physical(ph, out);
 }
 
+std::optional<model::Physical> sample_physical(const Scene& s, const std::vector<std::string>& names, const double* x) {
+    if (!s.physical) return std::nullopt;
+    model::Physical ph = *s.physical;
+    for (std::size_t k = 0; k < names.size(); ++k)
+        if (model::is_physical_name(names[k])) model::set_physical(ph, names[k], x[k]);
+    return ph;
+}
+
 std::optional<model::Scales> nominal_scales(const Scene& s) {
     if (!s.physical) return std::nullopt;
     return model::scales(*s.physical);
@@ -231,14 +239,16 @@ bool param_varies(const Scene& s, const std::string& name) {
     return false;
 }
 
-void write_physical_json(JsonWriter& w, const Scene& s) {
-    if (!s.physical) {
+void write_physical_json(JsonWriter& w, const Scene& s) { write_physical_json(w, s.physical ? &*s.physical : nullptr); }
+
+void write_physical_json(JsonWriter& w, const model::Physical* p) {
+    if (!p) {
         w.key("physical").null();
         w.key("scales").null();
         w.key("units").null();
         return;
     }
-    const model::Physical& ph = *s.physical;
+    const model::Physical& ph = *p;
     const model::Scales sc = model::scales(ph);
     w.key("physical").begin_object();
     for (const auto& k : model::physical_keys()) {

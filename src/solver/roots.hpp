@@ -6,13 +6,22 @@
 
 namespace tribomc::solver::detail {
 
+/// Iteration caps of the root finders below (docs/hardening.md "bounds"). A bracket that is not
+/// closed to adjacent doubles within the cap sets `*capped` (when given): the caller ends the
+/// sample as failed with reason `root_cap` instead of using an unpolished root.
+constexpr int kRootMaxIter = 200;
+constexpr int kRootNewtonMaxIter = 100;
+
 /// Find t in [l, r] with g(l) < 0 ≤ g(r) where g crosses zero, to adjacent doubles. Safeguarded
 /// Anderson–Björck regula falsi with bisection fallback (superlinear, never leaves the bracket).
 /// Returns the right end of the final bracket, so g(result) ≥ 0 (the event has happened).
-/// `iters` receives the number of evaluations; at most max_iter (the caller reports a hit cap).
+/// `iters` receives the number of evaluations; at most max_iter. `*capped` (if non-null) is set to
+/// whether the cap ended the search before the bracket closed.
 template <class G>
-double bracket_root(G&& g, double l, double gl, double r, double gr, int& iters, int max_iter = 200) {
+double bracket_root(G&& g, double l, double gl, double r, double gr, int& iters, int max_iter = kRootMaxIter,
+                    bool* capped = nullptr) {
     iters = 0;
+    bool closed = false;
     if (gr == 0.0) {
         // still try to shrink towards the first point where g ≥ 0
     }
@@ -20,8 +29,10 @@ double bracket_root(G&& g, double l, double gl, double r, double gr, int& iters,
     while (iters < max_iter) {
         const double width = r - l;
         if (!(width > 2.0 * std::numeric_limits<double>::epsilon() * std::max(std::fabs(l), std::fabs(r))) ||
-            width <= std::numeric_limits<double>::min())
+            width <= std::numeric_limits<double>::min()) {
+            closed = true;
             break;
+        }
         double m;
         if (iters % 4 == 3) {
             m = 0.5 * (l + r);  // guaranteed progress every fourth step
@@ -31,7 +42,10 @@ double bracket_root(G&& g, double l, double gl, double r, double gr, int& iters,
         }
         if (m == l || m == r) {
             m = 0.5 * (l + r);
-            if (m == l || m == r) break;
+            if (m == l || m == r) {
+                closed = true;  // l and r are adjacent doubles
+                break;
+            }
         }
         const double gm = g(m);
         ++iters;
@@ -47,6 +61,7 @@ double bracket_root(G&& g, double l, double gl, double r, double gr, int& iters,
             side = -1;
         }
     }
+    if (capped) *capped = !closed;
     return r;
 }
 
@@ -56,11 +71,15 @@ namespace tribomc::solver::detail {
 
 /// As bracket_root, for a g with a cheap derivative: `gd(t, dg)` returns g(t) and sets dg = g'(t).
 /// Newton steps from the better end while they stay inside the bracket and shrink it fast enough,
-/// bisection otherwise (Numerical Recipes' rtsafe idea); returns the right end (g ≥ 0).
+/// bisection otherwise (Numerical Recipes' rtsafe idea); returns the right end (g ≥ 0). At most
+/// max_iter evaluations in the Newton phase, then at most kRootMaxIter in the bracket_root finish;
+/// `*capped` as for bracket_root.
 template <class GD>
-double bracket_root_newton(GD&& gd, double l, double gl, double r, double gr, int& iters, int max_iter = 100) {
+double bracket_root_newton(GD&& gd, double l, double gl, double r, double gr, int& iters,
+                           int max_iter = kRootNewtonMaxIter, bool* capped = nullptr) {
     constexpr double eps = std::numeric_limits<double>::epsilon();
     iters = 0;
+    if (capped) *capped = false;
     double x = (std::fabs(gl) < std::fabs(gr)) ? l : r;
     double dg = 0.0;
     double gx = gd(x, dg);
@@ -127,7 +146,7 @@ double bracket_root_newton(GD&& gd, double l, double gl, double r, double gr, in
         double d;
         return gd(t, d);
     };
-    r = bracket_root(g, l, gl, r, gr, more);
+    r = bracket_root(g, l, gl, r, gr, more, kRootMaxIter, capped);
     iters += more;
     return r;
 }

@@ -20,3 +20,9 @@ set_tests_properties("cli: solve --json prints one JSON object with the contract
   "cli: estimate with x out of range exits 2"
   "cli: solve of a failing sample exits 3 with its reason"
   PROPERTIES LABELS cli WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+# Scenes in physical units (issue 7): solve --json carries physical, scales, units as check --json does.
+set(_bronze ${CMAKE_SOURCE_DIR}/ensembles/bronze-bush.toml)
+add_test(NAME "cli: solve --json of a [physical] scene carries physical, scales, units and the scalars in SI units"
+         COMMAND sh -c "$<TARGET_FILE:tribomc> solve ${_bronze} --json > solve_phys.json && $<TARGET_FILE:tribomc> check ${_bronze} --json > check_phys.json && $<TARGET_FILE:tribomc> solve ${_scene} --json > solve_dimless.json && ${_py} ${CMAKE_CURRENT_SOURCE_DIR}/check_solve_physical.py solve_phys.json check_phys.json solve_dimless.json")
+set_tests_properties("cli: solve --json of a [physical] scene carries physical, scales, units and the scalars in SI units"
+                     PROPERTIES LABELS cli WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})

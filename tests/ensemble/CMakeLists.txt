@@ -102,3 +102,6 @@ add_test(NAME "ensemble: a [design.target] run grows in doubling batches and sto
          COMMAND ${_py3} ${CMAKE_CURRENT_SOURCE_DIR}/check_target.py $<TARGET_FILE:tribomc> ${CMAKE_CURRENT_BINARY_DIR}/target)
 set_tests_properties("ensemble: a [design.target] run grows in doubling batches and stops when the CI is narrow enough"
                      PROPERTIES ENVIRONMENT "${TRIBOMC_TEST_ENV}" TIMEOUT 300)
+
+# Scenes in physical units (issue 7).
+include(${CMAKE_CURRENT_SOURCE_DIR}/physical.cmake)

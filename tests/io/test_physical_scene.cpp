@@ -126,7 +126,7 @@ TEST_CASE("Uncertain physical inputs: support checked through the map, sampled i
           std::vector<std::string>{"eps", "omega1", "omega0_sq", "eta0", "gamma1", "kw", "Bi", "omega_t", "x0", "v0"});
 }
 
-TEST_CASE("check's views: effective TOML with units parses again; JSON has params, physical, scales", "[io][physical]") {
+TEST_CASE("check's views: effective TOML with units parses again, JSON has params, physical, scales", "[io][physical]") {
     const io::Scene s = io::load_scene(kBronze);
     const std::string t = io::effective_toml(s);
     CHECK_THAT(t, Contains("[physical]"));

@@ -6,8 +6,10 @@
 
 #include <hdf5.h>
 
+#include <cstdint>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "tribomc/model/physical.hpp"
 
@@ -29,10 +31,25 @@ std::optional<model::Scales> read_scales_h5(hid_t file);
 /// /inputs_dimensionless/names (io::dimensionless_input_names) and /inputs_dimensionless/values
 /// (N × m float64): each row of /inputs/values mapped through eq. 15 (io::sample_params), NaN
 /// for rows not run yet (all-NaN inputs) or whose map fails (those samples are `failed` with
-/// reason invalid_physical:...). Also /inputs_dimensionless/t_star, P_star (N): the per-sample
-/// scales, which differ from the nominal ones when scale-defining inputs (e.g. Omega through
-/// f0) are uncertain. Replaces an existing group. Rows are processed in chunks (flat memory).
+/// reason invalid_physical:...). Also the per-sample scales /inputs_dimensionless/<scale> (N,
+/// float64, attribute `unit`) for every scale of kScaleAttrs whose nominal value is defined
+/// (T_star and t_T only with the heat group): each row's own t*, P*, T*, U0, V*, t_T, V0, f0, Δφ,
+/// E*, which differ from the nominal ones when scale-defining inputs are uncertain (Omega, kappa,
+/// F0 through f0 → t*, V*, E*; E1, nu1, U0, R1 → P*; U0, alpha1 → T*, ...). NaN where the
+/// values are. Replaces an existing group. Rows are processed in chunks (flat memory).
 /// No-op for a scene without [physical].
 void write_inputs_dimensionless_h5(hid_t file, const Scene& s);
+
+/// True when the file has the root scales and every per-sample scale column that
+/// write_inputs_dimensionless_h5() writes for them (files of scenes with [physical] written
+/// before the columns existed have only t_star and P_star: false).
+bool has_sample_scales_h5(hid_t file);
+
+/// The per-sample scales of rows [row0, row0 + n): one model::Scales per row from the
+/// /inputs_dimensionless/<scale> columns (NaN for rows not run or outside the map's domain);
+/// the fields without a column (alpha0, mu0, gamma; T_star, t_T of a scene without heat) keep
+/// the root attributes' nominal values. Convert a result with model::result_unit(name, row's
+/// Scales). Throws std::runtime_error unless has_sample_scales_h5(file).
+std::vector<model::Scales> read_sample_scales_h5(hid_t file, std::int64_t row0, std::int64_t n);
 
 }  // namespace tribomc::io

@@ -32,6 +32,10 @@ class JsonWriter;
 /// physical values leave the map's domain (e.g. an unbounded normal Omega above V_min/R1).
 std::string sample_params(const Scene& s, const std::vector<std::string>& names, const double* x, model::Params& out);
 
+/// The physical values of one sample: the scene's nominal [physical] values with the row's
+/// physical inputs (names as Scene::input_names()) set, unchecked; nullopt without [physical].
+std::optional<model::Physical> sample_physical(const Scene& s, const std::vector<std::string>& names, const double* x);
+
 /// The scales of eq. 15 at the scene's nominal physical values; nullopt without [physical].
 std::optional<model::Scales> nominal_scales(const Scene& s);
 
@@ -49,6 +53,9 @@ bool param_varies(const Scene& s, const std::string& name);
 /// alpha0, mu0, gamma, P_star, t_star, V_star, T_star, t_T, U0, Delta_phi, E_star}, units =
 /// {key or scale: SI unit}. All three null without [physical].
 void write_physical_json(JsonWriter& w, const Scene& s);
+/// The same for given physical values (a replayed sample's, sample_physical()); all three null
+/// for nullptr. The values must be valid (model::validate_physical; throws ConfigError).
+void write_physical_json(JsonWriter& w, const model::Physical* p);
 
 /// The effective [physical] section as TOML with a unit comment per key, followed by comment
 /// lines giving the derived dimensionless parameters and the scales with units. "" without
