@@ -52,12 +52,10 @@ disk-create | disk-finish)
   rc=$?
   echo "--- stderr of the run on a full disk (exit $rc):"; cat err.txt; echo "---"
   if [ "$rc" -ne 0 ] && [ "$rc" -lt 128 ]; then ok "non-zero exit ($rc), not a signal"; else fail "exit $rc: expected 1..127"; fi
-  grep -q "full.h5" err.txt && ok "the message names the file" ||
-    known "the message names the file (src/io/h5.cpp H5Error / src/ensemble/result_file.cpp: add the path)"
+  grep -q "full.h5" err.txt && ok "the message names the file" || fail "the message names the file"
   grep -qiE "File too large|No space left|disk (is )?full|out of space" err.txt && ok "the message names the cause" ||
-    known "the message names the cause (src/io/h5.cpp: append strerror(errno) / HDF5's error stack to H5Error)"
-  [ "$(grep -c . err.txt)" -le 1 ] && ok "one message, not one per rank" ||
-    known "one message, not one per rank (src/cli/cmd_run.cpp prints from every rank before MPI_Abort)"
+    fail "the message names the cause"
+  [ "$(grep -c . err.txt)" -eq 1 ] && ok "one message, not one per rank" || fail "one message, not one per rank"
   if [ "$mode" = disk-create ]; then
     [ ! -e full.h5.tmp ] && ok "no half-created full.h5.tmp left" ||
       known "no half-created full.h5.tmp left (src/ensemble/result_file.cpp create_result_file: remove tmp on failure)"
@@ -100,7 +98,13 @@ vanished)
   if [ "$rc" -ne 0 ] && [ "$rc" -lt 128 ]; then ok "non-zero exit ($rc), not a signal"; else fail "exit $rc: expected 1..127"; fi
   grep -q "out/v.h5" err.txt && ok "the message names the file" || fail "the message names the file"
   grep -qiE "No such file|vanished|removed|does not exist|deleted" err.txt && ok "the message names the cause" ||
-    known "the message names the cause (src/io/h5.cpp: append strerror(errno); src/ensemble/run.cpp: check the path still names the open file at each chunk)"
+    fail "the message names the cause"
+  [ "$(grep -c . err.txt)" -eq 1 ] && ok "one message, not one per rank" || fail "one message, not one per rank"
+  # Noticed while the rows are computed (rank 0 compares the path's device and inode at progress
+  # ticks), not only when the final phase fails to reopen the file ("post-pass: HDF5: opening file").
+  grep -qiE "vanished|removed|renamed" err.txt && ! grep -q "post-pass" err.txt &&
+    ok "noticed while the rows are computed, and said so" ||
+    known "noticed while the rows are computed, and said so (src/ensemble/run.cpp: compare the path's device and inode at progress ticks)"
   [ ! -e out ] && ok "nothing re-created the folder" || fail "nothing re-created the folder"
   ;;
 *) echo "unknown mode $mode"; exit 2 ;;
