@@ -7,7 +7,9 @@
 #                   fails with EFBIG instead of killing the rank) is full while the result file is
 #                   being created;
 # MODE disk-finish  it fills up after the rows, during the final serial phase (reasons, /summary);
-# MODE vanished     the output folder is removed while the rows are being computed.
+# MODE vanished     the output folder is removed while the rows are being computed;
+# MODE one-rank     a bad --set on one rank only (MPMD launch): that rank's message is printed
+#                   once, marked with its rank, and the job ends with exit 2.
 #
 # Each must end the run with a non-zero exit (not a signal), a message on stderr that names the
 # output file and the cause; for a full disk, after space is freed, `--resume` must finish the
@@ -106,6 +108,31 @@ vanished)
     ok "noticed while the rows are computed, and said so" ||
     known "noticed while the rows are computed, and said so (src/ensemble/run.cpp: compare the path's device and inode at progress ticks)"
   [ ! -e out ] && ok "nothing re-created the folder" || fail "nothing re-created the folder"
+  ;;
+one-rank)
+  # A failure only one rank meets (here: MPMD launch, that rank alone gets a bad --set) must still
+  # be printed, once, by that rank, and end the job with the error's exit code (src/cli/cmd_run.cpp).
+  for bad in 0 1; do
+    if [ $bad = 0 ]; then
+      mpirun -q -n 1 "$bin" run "$scene" --out one.h5 --quiet --set model.k=3 : -n 1 "$bin" run "$scene" --out one.h5 --quiet 2>err.txt
+      rc=$?
+      want="error: model.k = 3: out of range"
+    else
+      mpirun -q -n 1 "$bin" run "$scene" --out one.h5 --quiet : -n 1 "$bin" run "$scene" --out one.h5 --quiet --set model.k=3 2>err.txt
+      rc=$?
+      want="error (rank 1): model.k = 3: out of range"
+    fi
+    echo "--- only rank $bad fails (exit $rc):"; cat err.txt; echo "---"
+    [ "$rc" -eq 2 ] && ok "rank $bad alone: exit 2" || fail "rank $bad alone: exit $rc, expected 2"
+    [ "$(grep -c . err.txt)" -eq 1 ] && grep -qF "$want" err.txt && ok "rank $bad alone: one line '$want ...'" ||
+      fail "rank $bad alone: one line '$want ...'"
+    rm -rf one.h5 one.h5.*
+  done
+  # The same error on every rank: one line, no rank mark, exit 2.
+  mpirun -q -n 2 "$bin" run "$scene" --out one.h5 --quiet --set model.k=3 2>err.txt
+  rc=$?
+  [ "$rc" -eq 2 ] && [ "$(grep -c . err.txt)" -eq 1 ] && grep -q "^error: model.k = 3" err.txt &&
+    ok "every rank fails: one line, exit 2" || { cat err.txt; fail "every rank fails: one line, exit 2 (exit $rc)"; }
   ;;
 *) echo "unknown mode $mode"; exit 2 ;;
 esac
