@@ -32,7 +32,9 @@ constexpr hsize_t kSeriesChunkRows = 16;
 
 void create_result_file(const std::string& path, const Layout& L, const FileMeta& meta) {
     const std::string tmp = path + ".tmp";
-    {
+    // A failure while creating (a full disk, a file-size limit) leaves nothing behind: the half-made
+    // OUT.tmp is removed (its handles are closed first, by the lambda's unwinding).
+    auto build = [&] {
         Handle f = io::create_file(tmp);
         io::write_attr(f, "tribomc_version", std::string(kVersion));
         io::write_attr(f, "git_commit", std::string(kGitCommit));
@@ -78,6 +80,12 @@ void create_result_file(const std::string& path, const Layout& L, const FileMeta
             io::write_attr(g, "cap", L.events_cap);
         }
         check(H5Fflush(f, H5F_SCOPE_GLOBAL), "H5Fflush");
+    };
+    try {
+        build();
+    } catch (...) {
+        std::remove(tmp.c_str());
+        throw;
     }
     if (std::rename(tmp.c_str(), path.c_str()) != 0)
         throw io::H5Error("cannot rename " + tmp + " to " + path + ": " + std::strerror(errno));

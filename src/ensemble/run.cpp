@@ -1,12 +1,15 @@
 #include "tribomc/ensemble/run.hpp"
 
+#include <fcntl.h>
 #include <sys/resource.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <memory>
@@ -14,6 +17,8 @@
 #include <sstream>
 #include <stdexcept>
 #include <thread>
+
+#include <fmt/format.h>
 
 #include "tribomc/ensemble/accumulators.hpp"
 #include "tribomc/ensemble/events.hpp"
@@ -235,6 +240,40 @@ IntervalSet restrict_to(const IntervalSet& todo, std::int64_t lo, std::int64_t h
     return r;
 }
 
+/// Device and inode of a path (both 0 when it does not exist).
+struct FileIdentity {
+    dev_t dev = 0;
+    ino_t ino = 0;
+    int error = 0;  // errno of stat()
+    bool same(const FileIdentity& o) const { return dev == o.dev && ino == o.ino; }
+};
+FileIdentity file_identity(const std::string& path) {
+    struct stat st {};
+    FileIdentity id;
+    if (::stat(path.c_str(), &st) == 0) {
+        id.dev = st.st_dev;
+        id.ino = st.st_ino;
+    } else {
+        id.error = errno;
+    }
+    return id;
+}
+
+/// Rank 0, between blocks: the path must still name the file the ranks write. When the folder was
+/// removed or the file replaced, the rows go to a file nobody can open any more: stop the whole
+/// run now (every rank, MPI_Abort), with one message naming the file and the cause, rather than
+/// computing for hours into the void. Nothing is created again in its place.
+void check_output_still_there(MPI_Comm comm, const std::string& out, const FileIdentity& id) {
+    const FileIdentity now = file_identity(out);
+    if (now.same(id)) return;
+    const std::string why = now.error != 0 ? std::string(std::strerror(now.error)) + ": its folder was removed or renamed"
+                                           : "the path now names another file";
+    std::fprintf(stderr, "error: tribomc run: the result file %s vanished during the run (%s); stopping, no result\n",
+                 out.c_str(), why.c_str());
+    std::fflush(stderr);
+    MPI_Abort(comm, 1);
+}
+
 struct TargetMeasure {
     double width = 0;
     std::int64_t failed = 0;  // failed rows among the measured ones
@@ -293,6 +332,47 @@ TargetMeasure measure_target_width(const ParallelFile& pf, const Layout& L, cons
         if (status[i] == 0 && sampler.counts_for_summary(static_cast<std::int64_t>(i))) mom.add(y[i]);
     out.width = mean_ci_halfwidth(mom, scene.sensitivity.level);
     return out;
+}
+
+/// Bytes the final serial phase may add to the file, generously: /samples/reason (a vlen pointer
+/// and a global-heap object per row), /events (the staged logs, assembled), /summary and the
+/// post-pass entries (payload plus an object header each), and slack for B-trees and heaps.
+std::int64_t finish_bytes_estimate(const std::string& out, const Layout& L, const std::vector<SummaryEntry>& post,
+                                   bool stage_events) {
+    std::int64_t b = L.n * (static_cast<std::int64_t>(kReasonLength) + 48);
+    if (stage_events) {
+        std::error_code ec;
+        for (const auto& e : std::filesystem::directory_iterator(events_staging_dir(out), ec))
+            if (e.is_regular_file(ec)) b += 2 * static_cast<std::int64_t>(e.file_size(ec));
+    }
+    for (const SummaryEntry& e : post) {
+        b += 4096 + 8 * static_cast<std::int64_t>(e.d.size() + e.i.size());
+        for (const auto& x : e.s) b += 64 + static_cast<std::int64_t>(x.size());
+    }
+    const std::int64_t objects = 16 + static_cast<std::int64_t>(L.scalars.size()) * (4 + 3 * kClasses) + 4 * kClasses;
+    return b + objects * 4096 + (4 << 20);
+}
+
+/// Reserve `bytes` past the end of `out` before the final phase writes anything, so that a full
+/// disk (or a file-size limit) stops the run while the file is still exactly the rows phase's
+/// file — complete = 0, every row in place — which `--resume` finishes once space is free.
+/// HDF5 allocates at its end-of-address, below the reserved end of file, and truncates the file
+/// to what it used when it closes it. Throws with the file, the size and the cause.
+void reserve_for_finish(const std::string& out, std::int64_t bytes) {
+    const int fd = ::open(out.c_str(), O_WRONLY);
+    if (fd < 0) throw std::runtime_error(fmt::format("cannot open {} to finish it: {}", out, std::strerror(errno)));
+    struct stat st {};
+    const off_t size = ::fstat(fd, &st) == 0 ? st.st_size : 0;
+    const int rc = ::posix_fallocate(fd, size, static_cast<off_t>(bytes));
+    if (rc != 0 && rc != EOPNOTSUPP && rc != ENOSYS && rc != EINVAL) {
+        (void)::ftruncate(fd, size);  // give back whatever was allocated; the rows stay untouched
+        ::close(fd);
+        throw std::runtime_error(fmt::format(
+            "not enough space to finish {}: reserving {:.3g} MB for /samples/reason, /events and /summary failed ({}); "
+            "every row is in the file (complete = 0): free space and run again with --resume",
+            out, static_cast<double>(bytes) / 1e6, std::strerror(rc)));
+    }
+    ::close(fd);
 }
 
 /// Rank 0, serial, after every rank closed the parallel file: reasons, /summary, attributes.
@@ -483,9 +563,24 @@ RunReport run_ensemble(MPI_Comm comm, const RunOptions& o) {
     // (a --resume of a finished file computes nothing and keeps them).
     int stage_events = L.events ? 1 : 0;
     int complete_before = 0;  // --resume of a file that is already complete
+    FileIdentity out_identity;  // rank 0: the result file's device and inode, checked while rows run
     if (rank == 0) {
         try {
             namespace fs = std::filesystem;
+            // The folder must exist and be a writable folder (a clear error once, not an HDF5
+            // failure on every rank).
+            {
+                const fs::path parent = fs::path(rep.out).parent_path().empty() ? fs::path(".") : fs::path(rep.out).parent_path();
+                std::error_code ec;
+                const fs::file_status ps = fs::status(parent, ec);
+                if (!fs::exists(ps))
+                    throw ConfigError("--out", rep.out, "a path in an existing folder", "folder " + parent.string() + " does not exist");
+                if (!fs::is_directory(ps))
+                    throw ConfigError("--out", rep.out, "a path in an existing folder", parent.string() + " is not a folder");
+                if (::access(parent.c_str(), W_OK | X_OK) != 0)
+                    throw ConfigError("--out", rep.out, "a path in a folder you can write to",
+                                      "folder " + parent.string() + ": " + std::strerror(errno));
+            }
             const bool exists = fs::exists(rep.out);
             if (exists && !o.resume && !o.force)
                 throw ConfigError("--out", rep.out,
@@ -561,6 +656,7 @@ RunReport run_ensemble(MPI_Comm comm, const RunOptions& o) {
                 create_result_file(rep.out, L, meta);
                 todo = IntervalSet::range(L.n);
             }
+            out_identity = file_identity(rep.out);
             if (stage_events) {
                 fs::create_directories(events_staging_dir(rep.out));
                 run_id = next_run_id(events_staging_dir(rep.out));
@@ -642,6 +738,7 @@ RunReport run_ensemble(MPI_Comm comm, const RunOptions& o) {
         std::vector<double> x(static_cast<std::size_t>(std::max<std::int64_t>(L.d(), 1)));
         std::vector<double> vals(static_cast<std::size_t>(nS));
         std::int64_t computed = 0, failed_earlier = 0;  // rank 0: rows of earlier batches, this run
+        double last_identity_check = steady_seconds();
         // One scheduler per batch: the batch's rows are handed out, every rank finishes, and (with
         // a target) rank 0 measures the width from the file before the next batch is allowed.
         for (std::size_t bi = 0; bi < plan.batches.size(); ++bi) {
@@ -689,6 +786,10 @@ RunReport run_ensemble(MPI_Comm comm, const RunOptions& o) {
                     // The block's event logs reach the kernel before its rows' status does.
                     if (stager) stager->flush();
                     pf.write(block);
+                    if (rank == 0 && steady_seconds() - last_identity_check > 1.0) {
+                        check_output_still_there(comm, rep.out, out_identity);
+                        last_identity_check = steady_seconds();
+                    }
                 }
             }
             sched.finish();
@@ -698,6 +799,7 @@ RunReport run_ensemble(MPI_Comm comm, const RunOptions& o) {
             sstats.wait_seconds += st.wait_seconds;
             sstats.served += st.served;
             computed += batch.count();
+            if (rank == 0) check_output_still_there(comm, rep.out, out_identity);
             if (!monitor) continue;
             // The batch is done on every rank: its rows are in the file, rank 0 measures, all agree.
             pf.sync();
@@ -791,6 +893,7 @@ RunReport run_ensemble(MPI_Comm comm, const RunOptions& o) {
                 const auto conv = monitor->entries();
                 post.insert(post.end(), conv.begin(), conv.end());
             }
+            reserve_for_finish(rep.out, finish_bytes_estimate(rep.out, L, post, stage_events != 0));
             finish_file(rep.out, L, acc, post, test_model, po.level, size, MPI_Wtime() - t_start, stage_events != 0, rep,
                         scene);
             // The file is complete: its staging files are no longer needed.
