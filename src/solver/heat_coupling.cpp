@@ -92,13 +92,6 @@ inline void phi_small(double x, int kmax, double* out) {
     for (int k = kmax; k-- > 0;) out[k] = kInvFact[static_cast<std::size_t>(k)] - x * out[k + 1];
 }
 
-// Δ·φ2(−λΔ) with x = λΔ and em1 = expm1(−x), stable for all x ≥ 0.
-inline double dphi2(double delta, double x, double em1) {
-    if (x < 1e-3) return delta * (0.5 - x / 6.0 + x * x / 24.0);
-    const double p1 = -em1 / x;
-    return delta * (1.0 - p1) / x;
-}
-
 // The fast states sorted by λ, with scaled suffix sums Ŝ_m[J] = Σ_{j≥J} w_j·(λ_J/λ_j)^m, so that
 // Σ_{j≥J} w_j/λ_j^m = Ŝ_m[J]/λ_J^m without overflow.
 struct FastModes {
@@ -211,51 +204,35 @@ struct StepCache {
         valid = true;
     }
 
-    // Σ_j w_j·a_j(t0 + Δ) for the weights `w` (wp or wt), Δ > 0; with T (if non-null) the
-    // coefficient Σ_j w_j·Δφ2(−λ_jΔ) of a linear deviation of the flux.
-    double eval(const FastModes& F, const std::vector<double>& a0, bool theta, double delta, double* T,
-                double* work) const {
-        const std::vector<double>& w = theta ? F.wt : F.wp;
-        const auto& P = theta ? Pt : Pp;
+    // Σ_j wp_j·a_j(t0 + Δ) and Σ_j wt_j·a_j(t0 + Δ) in one pass (the outputs ask for p and θ at
+    // the same times: one a_j(Δ) serves both), Δ > 0.
+    void eval2(const FastModes& F, const std::vector<double>& a0, double delta, double& rp, double& rt,
+               double* work) const {
         const double sigma = delta / hs;
-        double r = 0.0;
-        for (int k = deg; k >= 0; --k) r = r * sigma + P[static_cast<std::size_t>(k)];
-        double Tacc = 0.0;
+        double sp = 0.0, stt = 0.0;
+        for (int k = deg; k >= 0; --k) {
+            sp = sp * sigma + Pp[static_cast<std::size_t>(k)];
+            stt = stt * sigma + Pt[static_cast<std::size_t>(k)];
+        }
         if (jx > 0) {
             std::array<double, kMaxDeg + 1> q{};
             double f = 1.0;
             for (int k = 0; k <= deg; ++k, f *= sigma) q[static_cast<std::size_t>(k)] = c[static_cast<std::size_t>(k)] * f;
-            const int nq = T ? std::max(deg + 1, 2) : deg + 1;  // φ2 is needed for T
             for (int j = 0; j < jx; ++j) {
-                const double lam = F.lam[static_cast<std::size_t>(j)];
-                r += w[static_cast<std::size_t>(j)] *
-                     heat::advance_mode(a0[static_cast<std::size_t>(j)], lam, delta, q.data(), nq, work);
-                if (T) Tacc += w[static_cast<std::size_t>(j)] * delta * work[2];  // φ2 from advance_mode's table
+                const double a = heat::advance_mode(a0[static_cast<std::size_t>(j)], F.lam[static_cast<std::size_t>(j)], delta,
+                                                    q.data(), deg + 1, work);
+                sp += F.wp[static_cast<std::size_t>(j)] * a;
+                stt += F.wt[static_cast<std::size_t>(j)] * a;
             }
         }
-        const int jdead = std::max(jx, F.first_at_least(kDead / delta));
-        const int jend = T ? jdead : std::min(jdead, jhi);
+        const int jend = std::min(std::max(jx, F.first_at_least(kDead / delta)), jhi);
         for (int j = jx; j < jend; ++j) {
-            const double lam = F.lam[static_cast<std::size_t>(j)], x = lam * delta;
-            if (!T) {
-                r += w[static_cast<std::size_t>(j)] * d[static_cast<std::size_t>(j)] * std::exp(-x);
-                continue;
-            }
-            const double em1 = std::expm1(-x);
-            if (j < jhi) r += w[static_cast<std::size_t>(j)] * d[static_cast<std::size_t>(j)] * (1.0 + em1);
-            Tacc += w[static_cast<std::size_t>(j)] * dphi2(delta, x, em1);
+            const double e = d[static_cast<std::size_t>(j)] * std::exp(-F.lam[static_cast<std::size_t>(j)] * delta);
+            sp += F.wp[static_cast<std::size_t>(j)] * e;
+            stt += F.wt[static_cast<std::size_t>(j)] * e;
         }
-        if (T) {
-            if (jdead < F.n) {
-                // Σ_{j≥jdead} w_j·(1/λ_j − 1/(λ_j²Δ)) (λΔ ≥ 40: e^{−λΔ} negligible)
-                const double lJ = F.lam[static_cast<std::size_t>(jdead)];
-                const double s1 = theta ? F.st(1, jdead) : F.sp(1, jdead);
-                const double s2 = theta ? F.st(2, jdead) : F.sp(2, jdead);
-                Tacc += (s1 - s2 / (lJ * delta)) / lJ;
-            }
-            *T = Tacc;
-        }
-        return r;
+        rp = sp;
+        rt = stt;
     }
 };
 
@@ -356,6 +333,7 @@ public:
         // The step's exact flux polynomial for outputs on [t0, t1).
         a_prev_ = a_;
         post_.build(F_, a_prev_, t0, h, deg, poly.c.data());
+        post_hit_ = false;
         std::array<double, kMaxDeg + 1> D{};  // d^mQ̂/dσ^m at σ = 1
         for (int m = 0; m <= deg; ++m) {
             double s = 0.0;
@@ -372,7 +350,7 @@ public:
                 double s = 0.0;
                 for (int m = deg; m >= 0; --m) s = s * (-u) + D[static_cast<std::size_t>(m)];
                 const double x = lam * h;
-                const double E = x < 745.0 ? std::exp(-x) : 0.0;
+                const double E = x < 60.0 ? std::exp(-x) : 0.0;  // e^{−60} ≈ 9e-27: the transient is gone
                 a_[static_cast<std::size_t>(j)] = E * post_.d[static_cast<std::size_t>(j)] + s / lam;
             }
         }
@@ -386,20 +364,7 @@ public:
             sum_t_ += F_.wt[static_cast<std::size_t>(j)] * a_[static_cast<std::size_t>(j)];
         }
         for (int i = 0; i < K_; ++i) zp0_[static_cast<std::size_t>(i)] = z1[ns_ + i];
-        {
-            const std::size_t st = static_cast<std::size_t>(jpow_ + 1);
-            double ap[kTerms] = {}, at[kTerms] = {};
-            for (int J = 0; J < jpow_; ++J) {
-                const double l = F_.lam[static_cast<std::size_t>(J)], a = a_[static_cast<std::size_t>(J)];
-                double vp = F_.wp[static_cast<std::size_t>(J)] * a, vt = F_.wt[static_cast<std::size_t>(J)] * a;
-                for (int i = 0; i < kTerms; ++i, vp *= l, vt *= l) {
-                    ap[i] += vp;
-                    at[i] += vt;
-                    Ap_[static_cast<std::size_t>(i) * st + static_cast<std::size_t>(J + 1)] = ap[i];
-                    At_[static_cast<std::size_t>(i) * st + static_cast<std::size_t>(J + 1)] = at[i];
-                }
-            }
-        }
+        pow_ok_ = 0;  // the prefix sums over w·a·λ^i are rebuilt lazily, as far as in_step needs them
         Q0_ = D[0];  // replaced by the post-event flux when the next step starts after an event
     }
 
@@ -424,7 +389,12 @@ private:
             // Within the last accepted step (outputs evaluated after accept_step): exact.
             const double dd = t - t_prev_;
             if (!(dd > 0.0)) return theta ? post_.sum_t0 : post_.sum_p0;
-            return post_.eval(F_, a_prev_, theta, dd, nullptr, work_.data());
+            if (!(post_hit_ && dd == post_dd_)) {
+                post_.eval2(F_, a_prev_, dd, post_p_, post_t_, work_.data());
+                post_dd_ = dd;
+                post_hit_ = true;
+            }
+            return theta ? post_t_ : post_p_;
         }
         const double d = t - t_cur_;
         if (!(d > 0.0)) return theta ? sum_t_ : sum_p_;  // at (or before) the step start
@@ -541,11 +511,12 @@ private:
         if (j1 > 0) {
             const std::size_t st = static_cast<std::size_t>(jpow_ + 1), J = static_cast<std::size_t>(j1);
             const std::vector<double>& Wv = theta ? Wt_ : Wp_;
-            const std::vector<double>& Av = theta ? At_ : Ap_;
+            ensure_pow(j1);
+            const double* Av = (theta ? At_ : Ap_).data() + J * kTerms;
             double di = 1.0;  // (−Δ)^i
             for (int i = 0; i < kTerms; ++i, di *= -delta) {
                 const double Wi = Wv[static_cast<std::size_t>(i) * st + J];
-                Afree += di * kInvFact[static_cast<std::size_t>(i)] * Av[static_cast<std::size_t>(i) * st + J];
+                Afree += di * kInvFact[static_cast<std::size_t>(i)] * Av[i];
                 for (int k = 0; k <= deg; ++k)
                     Bk[static_cast<std::size_t>(k)] += di * fact(k) * kInvFact[static_cast<std::size_t>(i + k + 1)] * Wi;
             }
@@ -597,9 +568,32 @@ private:
     double t_cur_ = 0.0, t_prev_ = 0.0;
     bool has_post_ = false;
     StepCache post_;
+    mutable bool post_hit_ = false;  // post_p_, post_t_: both sums at Δ = post_dd_ on the last step
+    mutable double post_dd_ = 0.0, post_p_ = 0.0, post_t_ = 0.0;
     mutable double Q0_ = 0.0;  // flux at the current step's start (post-event after an event)
     int jpow_ = 0;                         // prefix power sums over the fast modes j < jpow_
-    std::vector<double> Wp_, Wt_, Ap_, At_;  // Σ_{j<J} w·λ^i and Σ_{j<J} w·a·λ^i (row i, column J)
+    std::vector<double> Wp_, Wt_;          // Σ_{j<J} w·λ^i (row i, column J)
+    // Σ_{j<J} w·a·λ^i at the current step start (J·kTerms + i), valid for J ≤ pow_ok_: a step's
+    // in_step calls need them only up to the modes with λΔ < 1 for their smallest Δ, far fewer
+    // than all jpow_ modes, so they are extended on demand instead of rebuilt in accept_step.
+    mutable std::vector<double> Ap_, At_;
+    mutable int pow_ok_ = 0;
+
+    void ensure_pow(int J) const {
+        for (; pow_ok_ < J; ++pow_ok_) {
+            const auto j = static_cast<std::size_t>(pow_ok_);
+            const double l = F_.lam[j], a = a_[j];
+            double vp = F_.wp[j] * a, vt = F_.wt[j] * a;
+            const double* pp = Ap_.data() + j * kTerms;
+            const double* pt = At_.data() + j * kTerms;
+            double* np = Ap_.data() + (j + 1) * kTerms;
+            double* nt = At_.data() + (j + 1) * kTerms;
+            for (int i = 0; i < kTerms; ++i, vp *= l, vt *= l) {
+                np[i] = pp[i] + vp;
+                nt[i] = pt[i] + vt;
+            }
+        }
+    }
     long updates_ = 0;
     mutable std::vector<double> work_;
 };

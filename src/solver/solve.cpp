@@ -64,6 +64,11 @@ private:
         R_.status = Status::Failed;
         R_.reason = reason;
     }
+    /// A root finder hit its iteration cap (roots.hpp) on the bracket [l, r]: the sample fails.
+    void root_cap(double l, double r) {
+        fail("root_cap: event root not closed within " + std::to_string(detail::kRootMaxIter) +
+             " iterations on [" + fmtd(l) + ", " + fmtd(r) + "]");
+    }
     void count_event();
     void log(EventKind k, int stop = 0, double vb = NAN, double va = NAN) {
         count_event();
@@ -139,6 +144,11 @@ private:
     Dop853 rk_;
     std::vector<double> y_, f0_, y1_, f1_, ye_, buf_;
     double h_ = 0.0;
+    // Step at the start of a segment (right after an event): where the flux jumps (impacts with
+    // heat on), the previous step size is far too large (the thermal pressure has a τ^{3/2} term
+    // there) and ~10 attempts were rejected per event. The first accepted step of the previous
+    // segment, when that segment's first attempt was rejected, is the next segment's first try.
+    double h_evt_ = 0.0;
     std::vector<double> bps_;
 
     // closed-form workspace: critical points
@@ -522,8 +532,10 @@ Hit Driver::cf_slip(double tmax) {
                     return value(f, dd, vv);
                 };
                 int it = 0;
-                root = detail::bracket_root_newton(gd, xprev, gl, x, gr, it);
+                bool capped = false;
+                root = detail::bracket_root_newton(gd, xprev, gl, x, gr, it, detail::kRootNewtonMaxIter, &capped);
                 ev += it;
+                if (capped) root_cap(t_ + xprev, t_ + x);
             }
             if (root < best) {
                 best = root;
@@ -724,8 +736,10 @@ Hit Driver::rk_find_event(double ta, double tb, double phiref, double& te) {
             }
             if (gl < 0.0 && gr >= 0.0) {
                 int it = 0;
-                const double root = detail::bracket_root(g, l, gl, r, gr, it);
+                bool capped = false;
+                const double root = detail::bracket_root(g, l, gl, r, gr, it, detail::kRootMaxIter, &capped);
                 ev += it;
+                if (capped) root_cap(ta + l, ta + r);
                 if (root < te) {
                     te = root;
                     hit = {kind, level, dir};
@@ -750,8 +764,11 @@ Hit Driver::rk_find_event(double ta, double tb, double phiref, double& te) {
             if ((fl < 0.0 && fr >= 0.0) || (fl > 0.0 && fr <= 0.0)) {
                 const double s = fl < 0.0 ? 1.0 : -1.0;
                 int it = 0;
-                out.push_back(detail::bracket_root([&](double t) { return s * f(t); }, l, s * fl, r, s * fr, it));
+                bool capped = false;
+                out.push_back(detail::bracket_root([&](double t) { return s * f(t); }, l, s * fl, r, s * fr, it,
+                                                   detail::kRootMaxIter, &capped));
                 ev += it;
+                if (capped) root_cap(ta + l, ta + r);
             }
             l = r;
             fl = fr;
@@ -835,6 +852,9 @@ Hit Driver::rk_advance(double tmax, bool events_on) {
     ++R_.work.rhs_evals;
     const double hmax = std::min(o_.h_max, cpl_->max_step());
     if (!(h_ > 0.0)) h_ = std::min(hmax, 1e-3);
+    const double h_seg = h_;  // the step carried over from the last segment
+    if (h_evt_ > 0.0) h_ = std::min(h_, h_evt_);
+    bool first_try = true, first_rejected = false;
     double t = t_;
     const double t_start = t_;
     bool rejected = false;
@@ -886,6 +906,8 @@ Hit Driver::rk_advance(double tmax, bool events_on) {
                 h_ = h * Dop853::factor(err, true);
             }
             rejected = true;
+            if (first_try) first_rejected = true;
+            first_try = false;
             if (h_ < 1e-14 * std::max(1.0, std::fabs(t))) {
                 fail("step_size_underflow: h = " + fmtd(h_) + " at tau = " + fmtd(t));
                 commit(t, y_.data());
@@ -894,10 +916,20 @@ Hit Driver::rk_advance(double tmax, bool events_on) {
             continue;
         }
         ++R_.work.steps;
+        if (t == t_start && t_start > 0.0) {  // the first accepted step after an event
+            // rejected before: start there next time; accepted at once: let the start grow as a
+            // step would (or forget it once it no longer restricts the step)
+            h_evt_ = first_rejected ? h : (h_evt_ > 0.0 && h_evt_ < h_seg ? h * Dop853::factor(err, false) : 0.0);
+        }
+        first_try = false;
         f(t + h, y1_.data(), f1_.data());
         rk_.prepare_dense(f, t, y_.data(), f0_.data(), h, y1_.data(), f1_.data());
         double se = kInf;  // offset of the event from t
         if (events_on) hit = rk_find_event(t, t + h, phiref, se);
+        if (failed_) {  // root_cap
+            commit(t, y_.data());
+            return {};
+        }
         const double te = hit.kind != HitKind::None ? t + se : kInf;
         const double tb = hit.kind != HitKind::None ? te : t + h;
         const double* yb = y1_.data();
@@ -918,12 +950,15 @@ Hit Driver::rk_advance(double tmax, bool events_on) {
             yb = ye_.data();
         }
         if (cpl_) {
+            // The flux g·p on the step for the coupling's exact update. p is the derivative of the
+            // dense output of ∫p (state 2), the polynomial through the stages' p that the step
+            // integrated; evaluating contact() on the dense output instead costs one in-step
+            // heat evaluation per flux node (as much as the step's stages together).
             auto Q = [&](double tau) {
-                double* b = buf_.data();
-                rk_.dense_all(tau, b);
-                const double g = g_of_mode(b[1]);
-                const double p = open_ ? 0.0 : std::max(0.0, cpl_->contact(tau, b + 3, g));
-                return g * p;
+                double dp = 0.0;
+                const double v = rk_.dense(1, tau);
+                rk_.dense(2, tau, &dp);
+                return open_ ? 0.0 : g_of_mode(v) * std::max(0.0, dp);
             };
             cpl_->accept_step(t, tb, Q, yb + 3);
         }
