@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdio>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -15,6 +16,7 @@
 #include "tribomc/io/h5_read.hpp"
 #include "tribomc/io/json.hpp"
 #include "tribomc/io/physical_h5.hpp"
+#include "tribomc/io/physical_io.hpp"
 #include "tribomc/model/errors.hpp"
 #include "tribomc/model/physical.hpp"
 #include "tribomc/uq/stats.hpp"
@@ -81,7 +83,8 @@ struct Summary {
     std::int64_t bif_samples = 0, bif_points = 0;
     std::optional<model::Scales> scales;  // root attributes of a scene with [physical] (issue 7)
     bool physical_units = false;          // --units physical applied
-    bool per_sample = false;              // ... with each row's own scales (/inputs_dimensionless/<scale>)
+    bool per_sample = false;              // ... with each row's own scales
+    std::string scales_source;            // "columns" (/inputs_dimensionless/<scale>), "recomputed" (from /inputs), "nominal"
     std::vector<ScaleRange> scale_ranges; // per-sample scales over the rows that count
 };
 
@@ -194,13 +197,22 @@ Summary load(const std::string& path) {
 
 // --units physical (issue 7). A scene's uncertain inputs may enter the scales (Omega → f0 → t*,
 // V*, E*; E1, nu1, U0, R1 → P*; ...), so every sample has its own: each row's value is converted
-// with its row's scales (/inputs_dimensionless/<scale>, written by the run's final phase) and the
-// statistics are computed again from the converted values, over the rows /summary counts (ok rows
-// that are draws of the input distribution: Sampler::counts_for_summary), with the same
-// estimators (uq: Student-t mean CI at sensitivity.level, type-7 quantiles at the stored levels).
-// A file without per-sample scales (written before they existed) is converted with its nominal
-// scales, which is exact only when no scale-defining input is uncertain; the output says so.
+// with its row's scales and the statistics are computed again from the converted values, over the
+// rows /summary counts (ok rows that are draws of the input distribution:
+// Sampler::counts_for_summary), with the same estimators (uq: Student-t mean CI at
+// sensitivity.level, type-7 quantiles at the stored levels). The row scales are the file's
+// /inputs_dimensionless/<scale> columns (the run's final phase), or, in a file without them
+// (written before they existed), recomputed from /inputs with the scene's own eq. 15 map
+// (io::sample_scales_h5). Only a scene that no longer parses falls back to the nominal scales,
+// exact when no scale-defining input is uncertain; the output says which was done.
 void to_physical_units(Summary& s) {
+    std::optional<io::Scene> scene;
+    try {
+        scene = io::parse_scene(s.scene, s.file + ":scene");
+    } catch (const ConfigError&) {
+        // A scene this version does not read: only the stored nominal scales can be used.
+    }
+    if (!s.scales && scene && scene->physical) s.scales = io::nominal_scales(*scene);  // killed before its final phase
     if (!s.scales)
         throw ConfigError("--units", "physical", "a result file of a scene with [physical] (root attribute units = \"physical\")",
                           "this file stores no scales: its scene is dimensionless");
@@ -215,7 +227,8 @@ void to_physical_units(Summary& s) {
                         {"E_star", &model::Scales::E_star, "J/m"}};
     for (const auto& c : cols) s.scale_ranges.push_back({c.name, c.unit, (*s.scales).*(c.member), INFINITY, -INFINITY});
     Handle f = io::open_file(s.file, false);
-    s.per_sample = io::has_sample_scales_h5(f);
+    s.per_sample = scene && scene->physical;
+    s.scales_source = !s.per_sample ? "nominal" : io::has_sample_scales_h5(f) ? "columns" : "recomputed";
     s.physical_units = true;
     if (!s.per_sample) {
         for (auto& x : s.scalars) {
@@ -228,9 +241,8 @@ void to_physical_units(Summary& s) {
         }
         return;
     }
-    const io::Scene scene = io::parse_scene(s.scene, s.file + ":scene");
-    const ensemble::Sampler sampler(ensemble::run_scene(scene));
-    const double level = scene.sensitivity.level;
+    const ensemble::Sampler sampler(ensemble::run_scene(*scene));
+    const double level = scene->sensitivity.level;
     const std::int64_t N = s.n_samples;
     std::vector<char> counts(static_cast<std::size_t>(N), 0);
     const std::int64_t B = 1 << 14;
@@ -248,7 +260,7 @@ void to_physical_units(Summary& s) {
     // The scales' ranges over the rows that count.
     for (std::int64_t r = 0; r < N; r += B) {
         const std::int64_t n = std::min(B, N - r);
-        const std::vector<model::Scales> sc = io::read_sample_scales_h5(f, r, n);
+        const std::vector<model::Scales> sc = io::sample_scales_h5(f, *scene, r, n);
         for (std::int64_t j = 0; j < n; ++j) {
             if (!counts[static_cast<std::size_t>(r + j)]) continue;
             for (std::size_t k = 0; k < std::size(cols); ++k) {
@@ -274,7 +286,7 @@ void to_physical_units(Summary& s) {
         for (std::int64_t r = 0; r < N; r += B) {
             const std::int64_t n = std::min(B, N - r);
             io::read_rows(ds, H5T_NATIVE_DOUBLE, r, n, buf.data());
-            const std::vector<model::Scales> sc = io::read_sample_scales_h5(f, r, n);
+            const std::vector<model::Scales> sc = io::sample_scales_h5(f, *scene, r, n);
             for (std::int64_t j = 0; j < n; ++j)
                 if (counts[static_cast<std::size_t>(r + j)])
                     v.push_back(buf[static_cast<std::size_t>(j)] *
@@ -311,12 +323,14 @@ void print_tables(const Summary& s) {
                    num(s.scales->t_star), num(s.scales->P_star), num(s.scales->T_star), num(s.scales->U0),
                    num(s.scales->V_star));
         if (s.per_sample) {
-            fmt::print("each sample converted with its own scales (/inputs_dimensionless/<scale>); statistics of the converted values\n");
+            fmt::print("each sample converted with its own scales ({}); statistics of the converted values\n",
+                       s.scales_source == "columns" ? "/inputs_dimensionless/<scale>"
+                                                    : "recomputed from /inputs through eq. 15: the file has no per-sample scale columns");
             for (const auto& r : s.scale_ranges)
                 if (std::isfinite(r.min) && r.max > r.min)
                     fmt::print("  {:<10} varies over the samples: [{}, {}] {}\n", r.name, num(r.min), num(r.max), r.unit);
         } else {
-            fmt::print("converted with the NOMINAL scales: this file has no per-sample scales (/inputs_dimensionless/<scale>);\n"
+            fmt::print("converted with the NOMINAL scales: the file's scene does not parse, so its samples' scales are unknown;\n"
                        "exact only when no uncertain input enters the scales\n");
         }
         fmt::print("\n");
@@ -417,7 +431,7 @@ void print_json(const Summary& s) {
     w.field("complete", s.complete).field("wall_seconds", s.wall);
     w.field("units", s.physical_units ? "physical" : "dimensionless");
     if (s.physical_units) {
-        w.field("conversion", s.per_sample ? "per_sample" : "nominal");
+        w.field("conversion", s.per_sample ? "per_sample" : "nominal").field("scales_source", s.scales_source);
         w.key("scales").begin_object();
         for (const auto& r : s.scale_ranges) {
             w.key(r.name).begin_object().field("unit", r.unit).field("nominal", r.nominal);

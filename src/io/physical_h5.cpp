@@ -130,4 +130,29 @@ std::vector<model::Scales> read_sample_scales_h5(hid_t file, std::int64_t row0, 
     return out;
 }
 
+std::vector<model::Scales> sample_scales_h5(hid_t file, const Scene& s, std::int64_t row0, std::int64_t n) {
+    if (!s.physical) throw std::invalid_argument("sample_scales_h5: the scene has no [physical] table");
+    if (has_sample_scales_h5(file)) return read_sample_scales_h5(file, row0, n);
+    const model::Scales nominal = *nominal_scales(s);
+    std::vector<model::Scales> out(static_cast<std::size_t>(n), nominal);
+    const std::vector<const Attr*> cols = sample_scale_columns(nominal);
+    const std::vector<std::string> names = s.input_names();
+    const auto d = static_cast<std::int64_t>(names.size());
+    if (d == 0) return out;  // nothing uncertain: every row has the nominal scales
+    std::vector<double> x(static_cast<std::size_t>(n * d));
+    Handle in = open_dataset(file, "inputs/values");
+    if (n > 0) read_rows(in, H5T_NATIVE_DOUBLE, row0, n, x.data());
+    for (std::int64_t j = 0; j < n; ++j) {
+        const double* row = x.data() + j * d;
+        model::Scales& o = out[static_cast<std::size_t>(j)];
+        bool run = false;
+        for (std::int64_t k = 0; k < d; ++k) run = run || !std::isnan(row[k]);
+        model::Params q;  // valid exactly where write_inputs_dimensionless_h5 would write the row
+        const bool valid = run && sample_params(s, names, row, q).empty();
+        const model::Scales sc = valid ? model::scales(*sample_physical(s, names, row)) : model::Scales{};
+        for (const Attr* a : cols) o.*(a->member) = valid ? sc.*(a->member) : kNaN;
+    }
+    return out;
+}
+
 }  // namespace tribomc::io

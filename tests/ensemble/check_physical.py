@@ -13,7 +13,9 @@
    scales and scalars in units.
 4. scripts/report.py on the physical file: figures labelled in Pa, K, m, s (read back from each
    PNG's Description text chunk), captions and index.md saying per-sample; without per-sample
-   columns it says NOMINAL; without scales it stays dimensionless.
+   columns it says NOMINAL (while summary recomputes the row scales from /inputs, and only a scene
+   that no longer parses makes summary use the nominal scales); without scales it stays
+   dimensionless.
 
 usage: check_physical.py TRIBOMC SOURCE_DIR WORKDIR
 """
@@ -138,6 +140,7 @@ def compare_summary(tribomc, h5, names, what, rows_mask=None):
     """Every statistic of summary --units physical --json against the per-sample conversion here."""
     d = json.loads(summary(tribomc, h5, "--json"))
     check(d["units"] == "physical" and d["conversion"] == "per_sample", f"{what}: JSON says units physical, per_sample")
+    check(d["scales_source"] in ("columns", "recomputed"), f"{what}: scales from {d['scales_source']}")
     with h5py.File(h5, "r") as f:
         for name in names:
             v, unit = converted(f, name, rows_mask)
@@ -293,7 +296,19 @@ def main():
     check("NOMINAL" in idx and "xlabel=t [s]" in png_description(os.path.join(work, "report_nominal", "bands.png")),
           "report without per-sample scales: bands in s with the NOMINAL scales, said in index.md")
     out = summary(tribomc, nom)
-    check("NOMINAL" in out, "summary without per-sample scales says it used the NOMINAL scales")
+    check("recomputed from /inputs" in out, "summary without per-sample scale columns recomputes them from /inputs")
+    d = compare_summary(tribomc, nom, ["p_max", "theta_max", "wear_final"], "scale columns missing")
+    check(d.get("scales_source") == "recomputed", f"JSON scales_source = {d.get('scales_source')}")
+    bad = os.path.join(work, "unparsable.h5")
+    shutil.copy(ps, bad)
+    with h5py.File(bad, "a") as f:
+        f.attrs["scene"] = text(f.attrs["scene"]) + "\n[no_such_table]\nx = 1\n"
+    out = summary(tribomc, bad)
+    with h5py.File(bad, "r") as f:
+        naive = float(f.attrs["P_star"]) * float(f["summary/p_max/mean"][()])
+    row = next((ln.split() for ln in out.splitlines() if ln.startswith("p_max ")), [])
+    check("NOMINAL" in out and len(row) > 3 and close(float(row[3]), naive, 1e-5),
+          "a scene that no longer parses: summary says NOMINAL and scales the stored statistics by the nominal P*")
     dim = os.path.join(work, "dimensionless.h5")
     shutil.copy(ps, dim)
     with h5py.File(dim, "a") as f:
@@ -303,6 +318,11 @@ def main():
         png_description(os.path.join(work, "report_dim", "bands.png"))
     check("xlabel=p_max ylabel" in desc and "xlabel=τ" in desc and "[Pa]" not in desc and "In physical units" not in idx,
           f"a file without scales stays dimensionless ({desc})")
+    # The root scales missing (a run killed before its final phase) but the scene has [physical]:
+    # summary takes the nominal scales from the scene and the row scales from /inputs.
+    compare_summary(tribomc, dim, ["p_max", "wear_final"], "root scales missing")
+    with h5py.File(dim, "a") as f:
+        f.attrs["scene"] = "[model]\nk = 0.9\n"
     r = subprocess.run([tribomc, "summary", dim, "--units", "physical"], env=ENV, capture_output=True, text=True)
     check(r.returncode == 2 and "--units" in r.stderr, f"summary --units physical of a file without scales exits 2: {r.stderr.strip()}")
 

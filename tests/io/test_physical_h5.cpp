@@ -105,6 +105,7 @@ upper = 3.0e-7
     REQUIRE(names == std::vector<std::string>{"Omega", "U0"});
     const double nan = std::nan("");
     const std::vector<double> rows = {32.0, 1.5e-7, 48.0, 2.8e-7, nan, nan};
+    std::vector<model::Scales> recomputed;
     {
         io::Handle f = io::create_file(path);
         io::write_attr(f, "n_samples", std::int64_t{3});
@@ -115,6 +116,7 @@ upper = 3.0e-7
         CHECK_FALSE(io::has_sample_scales_h5(f));  // no root scales yet
         io::write_scales_h5(f, s);
         CHECK_FALSE(io::has_sample_scales_h5(f));  // root scales, no columns
+        recomputed = io::sample_scales_h5(f, s, 0, 3);  // from /inputs through the scene's map
         io::write_inputs_dimensionless_h5(f, s);
     }
     io::Handle f = io::open_file(path, false);
@@ -149,6 +151,14 @@ upper = 3.0e-7
     CHECK(sc[0].P_star != io::nominal_scales(s)->P_star);
     CHECK(std::isnan(sc[2].P_star));  // not run
     CHECK(std::isnan(sc[2].t_star));
+    // A file without the columns gets the same scales recomputed from /inputs.
+    REQUIRE(recomputed.size() == 3);
+    for (std::size_t i = 0; i < 2; ++i)
+        for (const auto m : {&model::Scales::t_star, &model::Scales::P_star, &model::Scales::T_star, &model::Scales::U0,
+                             &model::Scales::V_star, &model::Scales::E_star})
+            CHECK(recomputed[i].*m == sc[i].*m);
+    CHECK(std::isnan(recomputed[2].P_star));
+    CHECK(io::sample_scales_h5(f, s, 0, 3)[1].P_star == sc[1].P_star);  // with columns: read
     const auto one = io::read_sample_scales_h5(f, 1, 1);  // an offset row
     REQUIRE(one.size() == 1);
     CHECK(one[0].P_star == sc[1].P_star);

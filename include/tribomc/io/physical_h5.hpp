@@ -52,4 +52,12 @@ bool has_sample_scales_h5(hid_t file);
 /// Scales). Throws std::runtime_error unless has_sample_scales_h5(file).
 std::vector<model::Scales> read_sample_scales_h5(hid_t file, std::int64_t row0, std::int64_t n);
 
+/// The per-sample scales of rows [row0, row0 + n) of a result file of scene `s` (its `scene`
+/// attribute): read_sample_scales_h5() when the file has the columns, else recomputed from
+/// /inputs/values with the scene's own map (sample_physical, model::scales; NaN for rows not run
+/// or outside the map's domain) — for files written before the columns existed, or killed before
+/// their final phase. Fields without a per-sample value keep the scene's nominal scales. Throws
+/// std::invalid_argument for a scene without [physical].
+std::vector<model::Scales> sample_scales_h5(hid_t file, const Scene& s, std::int64_t row0, std::int64_t n);
+
 }  // namespace tribomc::io
