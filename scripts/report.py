@@ -54,6 +54,18 @@ UNITS = {
     "v_impact_max": ("Delta_phi/t_star", "rad/s"), "v": ("Delta_phi/t_star", "rad/s"),
     "phi": ("Delta_phi", "rad"), "impact_energy": ("E_star", "J/m"),
 }
+# SI units of the [physical] keys (model::physical_keys()): the input axes of a physical file.
+INPUT_UNITS = {"R1": "m", "R2": "m", "B2": "kg*m", "k2": "N/m^2", "Omega": "rad/s", "Delta_phi": "rad", "F0": "1",
+               "kappa": "s/m", "V_min": "m/s", "E1": "Pa", "nu1": "1", "U0": "m", "alpha1": "1/K", "lambda1": "W/(m*K)",
+               "a1": "m^2/s", "alpha_T": "W/(m^2*K)", "eta": "1", "K_w": "1/Pa", "phi2_0": "rad", "omega2_0": "rad/s"}
+
+
+def input_label(name):
+    """An input's axis label: physical keys (stored in SI) with their unit, model names as they are."""
+    u = INPUT_UNITS.get(name)
+    return f"{name} [{u}]" if u and u != "1" else name
+
+
 SCALE_NAMES = ["t_star", "P_star", "T_star", "U0", "V_star", "t_T", "V0", "f0", "Delta_phi", "E_star"]
 
 
@@ -309,8 +321,8 @@ def regime(f, out, made):
     for c in present:
         ax.scatter([], [], color=cmap(present.index(c) % 10), marker="s", label=cls[c])
     ax.legend(fontsize=7, loc="upper left", bbox_to_anchor=(1.01, 1))
-    ax.set_xlabel(ins[0])
-    ax.set_ylabel(ins[1])
+    ax.set_xlabel(input_label(ins[0]))
+    ax.set_ylabel(input_label(ins[1]))
     ax.set_title("most likely orbit class (opacity: its probability)", fontsize=9)
     save(fig, out, "regime.png", made, f"Most likely orbit class in each ({ins[0]}, {ins[1]}) bin; opacity shows its probability.")
 
@@ -367,7 +379,7 @@ def bifurcation(f, out, made):
     for j, c in enumerate(sorted(set(cs.tolist()))):
         m = cs == c
         ax.scatter(xs[m], v[m], s=4, color=cmap(j % 10), label=names.get(c, str(c)))
-    ax.set_xlabel(inp)
+    ax.set_xlabel(input_label(inp))
     ax.set_ylabel("impact speed |v⁻|")
     ax.legend(fontsize=7, markerscale=3)
     ax.set_title(f"bifurcation diagram ({'settled-motion impacts' if src == 'events' else 'v_impact_max per sample'})",

@@ -283,6 +283,8 @@ def main():
     check(all(f"ylabel={n} [{u}]" in desc for n, u in (("p", "Pa"), ("theta", "K"), ("wear", "m"))) and "xlabel=t [s]" in desc,
           f"bands.png: p [Pa], theta [K], wear [m] over t [s] ({desc})")
     check("own scales" in idx and "at its own times t = τ·t*" in idx, "index.md: histograms and bands converted per sample")
+    desc = png_description(os.path.join(rep, "regime.png"))
+    check("xlabel=Omega [rad/s] ylabel=U0 [m]" in desc, f"regime.png: physical inputs on axes in SI ({desc})")
     with h5py.File(ps, "r") as f:
         v, _ = converted(f, "p_max")
     line = next((ln for ln in idx.splitlines() if ln.startswith("| p_max | Pa |")), "")
