@@ -51,6 +51,13 @@ void BM_Fig3_HeatOnGamma0(benchmark::State& st) {
     pr.params.gamma1 = 0.0;
     run(st, pr);
 }
+// The per-sample set-up of the heat coupling (Bessel roots, memory tail, kernel tables): the
+// Figure 3 scene over a horizon of 1e-3 only.
+void BM_Fig3_Setup(benchmark::State& st) {
+    auto pr = fig3(true, 0.0, solver::HeatMethod::Modal);
+    pr.solver.horizon = 1e-3;
+    run(st, pr);
+}
 // Modes: the default 60 and fewer (each with the memory tail).
 void BM_Fig3_Modal_Modes(benchmark::State& st) {
     auto pr = fig3(true, 0.0, solver::HeatMethod::Modal);
@@ -67,4 +74,5 @@ BENCHMARK(BM_Fig3_PDE_Wear)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Fig3_WearOnly)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Fig3_Mechanics)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Fig3_HeatOnGamma0)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_Fig3_Setup)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Fig3_Modal_Modes)->Arg(20)->Arg(30)->Arg(60)->Unit(benchmark::kMillisecond);

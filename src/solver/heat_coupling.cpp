@@ -27,6 +27,7 @@
 // After accept_step the step's own (exact) flux polynomial serves outputs on the step (θ on the
 // grid, p_max, θ_max): there a_j(Δ) = e^{−λ_jΔ}·d_j + s_j(Δ) with the particular solution
 // s_j = Σ_m (−1)^m Q̂^{(m)}/λ_j^{m+1}, summed over the modes as one polynomial (StepCache).
+#include <Eigen/Core>
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -107,11 +108,15 @@ struct FastModes {
         Sp.assign((kMaxDeg + 2) * stride, 0.0);
         St.assign((kMaxDeg + 2) * stride, 0.0);
         // Ŝ_m[J] = w_J + (λ_J/λ_{J+1})^m·Ŝ_m[J+1]: O(n·m), every factor ≤ 1.
+        // (λ_J/λ_{J+1})^m by one multiplication per row (not std::pow: set-up cost per sample)
+        std::vector<double> q(stride, 1.0), qm(stride, 1.0);
+        for (int J = 0; J + 1 < n; ++J) q[static_cast<std::size_t>(J)] = lam[static_cast<std::size_t>(J)] / lam[static_cast<std::size_t>(J + 1)];
         for (int m = 0; m < kMaxDeg + 2; ++m) {
             double a = 0.0, b = 0.0;
             for (int J = n; J-- > 0;) {
                 if (J + 1 < n) {
-                    const double r = std::pow(lam[static_cast<std::size_t>(J)] / lam[static_cast<std::size_t>(J + 1)], m);
+                    const double r = qm[static_cast<std::size_t>(J)];
+                    qm[static_cast<std::size_t>(J)] *= q[static_cast<std::size_t>(J)];
                     a *= r;
                     b *= r;
                 }
@@ -266,6 +271,7 @@ public:
         max_step_ = lmax > 0.0 ? kn.stability / lmax : std::numeric_limits<double>::infinity();
         a_.assign(static_cast<std::size_t>(F_.n), 0.0);
         a_prev_ = a_;
+        for (auto* v : {&xs_, &es_, &rs_, &ps_}) v->setZero(F_.n);
         work_.assign(static_cast<std::size_t>(kMaxDeg + 3), 0.0);
         ns_ = static_cast<int>(slam_.size());
         // Prefix power sums for the modes with λΔ < 1 (see in_step); only over λ ≤ 1e15 so that
@@ -276,10 +282,12 @@ public:
         Wt_.assign(kTerms * st, 0.0);
         Ap_.assign(kTerms * st, 0.0);
         At_.assign(kTerms * st, 0.0);
+        std::vector<double> lp(static_cast<std::size_t>(jpow_), 1.0);  // λ_J^i, one multiplication per row
         for (int i = 0; i < kTerms; ++i) {
             double a = 0.0, b = 0.0;
             for (int J = 0; J < jpow_; ++J) {
-                const double li = std::pow(F_.lam[static_cast<std::size_t>(J)], i);
+                const double li = lp[static_cast<std::size_t>(J)];
+                lp[static_cast<std::size_t>(J)] *= F_.lam[static_cast<std::size_t>(J)];
                 a += F_.wp[static_cast<std::size_t>(J)] * li;
                 b += F_.wt[static_cast<std::size_t>(J)] * li;
                 Wp_[static_cast<std::size_t>(i) * st + static_cast<std::size_t>(J + 1)] = a;
@@ -521,12 +529,34 @@ private:
                     Bk[static_cast<std::size_t>(k)] += di * fact(k) * kInvFact[static_cast<std::size_t>(i + k + 1)] * Wi;
             }
         }
-        for (int j = j1; j < jdead; ++j) {
-            const double x = F_.lam[static_cast<std::size_t>(j)] * delta;
-            phi_small(x, deg + 1, ph);
-            const double wj = w[static_cast<std::size_t>(j)];
-            Afree += wj * ph[0] * a_[static_cast<std::size_t>(j)];
-            for (int k = 0; k <= deg; ++k) Bk[static_cast<std::size_t>(k)] += wj * fact(k) * ph[k + 1];
+        const int nm = jdead - j1;
+        if (nm > 0 && F_.lam[static_cast<std::size_t>(j1)] * delta >= 1.0) {
+            // 1 ≤ λΔ < 40: one exponential per mode, vectorised (Eigen's packet exp), then the
+            // forward recurrence φ_{k+1} = (1/k! − φ_k)/x of phi_small, mode-parallel.
+            using Arr = Eigen::ArrayXd;
+            const Eigen::Map<const Arr> lam(F_.lam.data() + j1, nm), wv(w.data() + j1, nm), av(a_.data() + j1, nm);
+            auto x = xs_.head(nm);
+            auto e = es_.head(nm);
+            auto r = rs_.head(nm);
+            auto ph1 = ps_.head(nm);
+            x = lam * delta;
+            e = (-x).exp();
+            r = x.inverse();
+            Afree += (wv * av * e).sum();
+            ph1 = (1.0 - e) * r;  // φ1
+            Bk[0] += (wv * ph1).sum();
+            for (int k = 1; k <= deg; ++k) {
+                ph1 = (kInvFact[static_cast<std::size_t>(k)] - ph1) * r;  // φ_{k+1}
+                Bk[static_cast<std::size_t>(k)] += fact(k) * (wv * ph1).sum();
+            }
+        } else {
+            for (int j = j1; j < jdead; ++j) {
+                const double x = F_.lam[static_cast<std::size_t>(j)] * delta;
+                phi_small(x, deg + 1, ph);
+                const double wj = w[static_cast<std::size_t>(j)];
+                Afree += wj * ph[0] * a_[static_cast<std::size_t>(j)];
+                for (int k = 0; k <= deg; ++k) Bk[static_cast<std::size_t>(k)] += wj * fact(k) * ph[k + 1];
+            }
         }
         if (jdead < F_.n) {
             // e^{−x} ≈ 0: k!·φ_{k+1}(−x) = Σ_{i≤k} (−1)^{k−i}·(k!/i!)·x^{i−k−1}.
@@ -578,6 +608,7 @@ private:
     // than all jpow_ modes, so they are extended on demand instead of rebuilt in accept_step.
     mutable std::vector<double> Ap_, At_;
     mutable int pow_ok_ = 0;
+    mutable Eigen::ArrayXd xs_, es_, rs_, ps_;  // in_step's work arrays over the fast modes
 
     void ensure_pow(int J) const {
         for (; pow_ok_ < J; ++pow_ok_) {

@@ -37,8 +37,9 @@ struct RootParams {
 double f_gsl(double mu, void* p) { return robin_residual(static_cast<RootParams*>(p)->Bi, mu); }
 }  // namespace
 
-std::vector<double> robin_roots(double Bi, int count) {
-    if (!(Bi > 0.0) || !std::isfinite(Bi)) throw std::invalid_argument("robin_roots: Bi must be > 0 and finite");
+namespace {
+
+std::vector<double> compute_roots(double Bi, int count) {
     std::vector<double> mu;
     if (count <= 0) return mu;
     mu.reserve(static_cast<std::size_t>(count));
@@ -82,6 +83,23 @@ std::vector<double> robin_roots(double Bi, int count) {
     }
     gsl_set_error_handler(old);
     return mu;
+}
+
+}  // namespace
+
+std::vector<double> robin_roots(double Bi, int count) {
+    if (!(Bi > 0.0) || !std::isfinite(Bi)) throw std::invalid_argument("robin_roots: Bi must be > 0 and finite");
+    if (count <= 0) return {};
+    // Each root depends on Bi and its index only: the last Bi's roots (per thread) serve every
+    // sample of an ensemble with a fixed Biot number (the root search was ~1/3 of a Figure 3
+    // sample's set-up, 0.13 ms).
+    thread_local double cached_bi = 0.0;
+    thread_local std::vector<double> cached;
+    if (!(Bi == cached_bi && static_cast<int>(cached.size()) >= count)) {
+        cached = compute_roots(Bi, count);
+        cached_bi = Bi;
+    }
+    return {cached.begin(), cached.begin() + count};
 }
 
 }  // namespace tribomc::solver::heat

@@ -20,7 +20,9 @@ struct HeatCouplingKnobs {
     /// interval reaches ≈ −6; 3 leaves the error control in charge (solver.heat_stability).
     double stability = 3.0;
     /// Chebyshev points per step for the flux polynomial of the exact update (solver.heat_flux_nodes).
-    int flux_nodes = 12;
+    /// The flux's p is the derivative of the dense output of ∫p (a polynomial of degree 6 in τ);
+    /// on the Figure 3 scene 6, 8 and 12 points give the same errors, 4 about 2.5× larger.
+    int flux_nodes = 8;
     /// In-step flux model of the fast states: the number K of probe moments (extra RK states
     /// y' = −ρ·y + Q, ρ = 0.5, 1, …) that, with Q at the step start and at the current time, fix
     /// a polynomial of degree K + 1 for the flux on the step (0: linear interpolation). 2 is the

@@ -44,7 +44,7 @@ struct SolverOptions {
     /// states; memory-tail resolution (shortest time after a flux jump) and quadrature.
     double heat_ode_rate = 3.0;
     double heat_stability = 3.0;
-    int heat_flux_nodes = 12;
+    int heat_flux_nodes = 8;
     int heat_predictor = 2;
     double tail_tmin = 1e-9;
     double tail_ratio = 2.0;
