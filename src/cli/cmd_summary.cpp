@@ -1,5 +1,6 @@
 // `tribomc summary FILE.h5 [--json]`: the statistics stored in a result file (DESIGN.md
 // "/summary", "/sensitivity"), as tables, or one JSON object with --json. Serial HDF5, no MPI.
+#include <algorithm>
 #include <fmt/core.h>
 
 #include <cmath>
@@ -70,13 +71,27 @@ struct Summary {
         }
     };
     std::vector<Sens> sens;
+    // /summary/<scalar>/exceed/<limit>/ (outputs.exceed): P(X > limit) with its Wilson interval.
+    struct Exceed {
+        std::string output, limit;  // limit as stored (shortest round-trip text, dimensionless)
+        double probability = NAN, lo = NAN, hi = NAN;
+        std::int64_t n = 0, exceed = 0;
+    };
+    std::vector<Exceed> exceed;
+    // /summary/conditional/<class>/<scalar>/: mean, std and n of the scalars given the class.
+    struct Conditional {
+        std::string cls, output;
+        double mean = NAN, std = NAN;
+        std::int64_t n = 0;
+    };
+    std::vector<Conditional> conditional;
     // /regime: the inputs, the classes, and how many cells each class wins.
     std::vector<std::string> regime_inputs, regime_classes;
     std::vector<std::int64_t> regime_most_likely;
     std::int64_t regime_nx = 0, regime_ny = 0;
     // /convergence (stop-on-target runs).
     std::vector<double> conv_n, conv_width, conv_wall;
-    std::string conv_output, conv_stop;
+    std::string conv_output, conv_stop, conv_measure;
     double conv_target = NAN;
     // /bifurcation
     std::string bif_input, bif_source;
@@ -144,6 +159,38 @@ Summary load(const std::string& path) {
         }
         s.scalars.push_back(std::move(x));
     }
+    for (const auto& n : names) {
+        const std::string b = "summary/" + n + "/exceed";
+        if (!io::exists(f, b)) continue;
+        for (const auto& lim : io::list_group(f, b)) {
+            const std::string e = b + "/" + lim + "/";
+            Summary::Exceed x;
+            x.output = n;
+            x.limit = lim;
+            x.probability = read_one(f, e + "probability");
+            if (io::exists(f, e + "ci")) {
+                auto ci = io::read_doubles(f, e + "ci");
+                if (ci.size() == 2) x.lo = ci[0], x.hi = ci[1];
+            }
+            if (io::exists(f, e + "n")) x.n = io::read_int64s(f, e + "n").at(0);
+            if (io::exists(f, e + "exceed")) x.exceed = io::read_int64s(f, e + "exceed").at(0);
+            s.exceed.push_back(std::move(x));
+        }
+    }
+    if (io::exists(f, "summary/conditional")) {
+        for (const auto& cls : io::list_group(f, "summary/conditional"))
+            for (const auto& n : names) {
+                const std::string b = "summary/conditional/" + cls + "/" + n + "/";
+                if (!io::exists(f, b + "mean")) continue;
+                Summary::Conditional c;
+                c.cls = cls;
+                c.output = n;
+                c.mean = read_one(f, b + "mean");
+                c.std = read_one(f, b + "std");
+                if (io::exists(f, b + "n")) c.n = io::read_int64s(f, b + "n").at(0);
+                s.conditional.push_back(std::move(c));
+            }
+    }
     if (io::exists(f, "summary/orbit/classes")) {
         s.classes = io::read_strings(f, "summary/orbit/classes");
         s.counts = io::read_int64s(f, "summary/orbit/counts");
@@ -184,6 +231,7 @@ Summary load(const std::string& path) {
         s.conv_wall = io::read_doubles(f, "convergence/wall_seconds");
         if (io::exists(f, "convergence/output")) s.conv_output = io::read_strings(f, "convergence/output").at(0);
         if (io::exists(f, "convergence/stop")) s.conv_stop = io::read_strings(f, "convergence/stop").at(0);
+        if (io::exists(f, "convergence/measure")) s.conv_measure = io::read_strings(f, "convergence/measure").at(0);
         s.conv_target = read_one(f, "convergence/target");
     }
     if (io::exists(f, "bifurcation/input")) {
@@ -357,6 +405,46 @@ void print_tables(const Summary& s) {
         }
         fmt::print("\n");
     }
+    if (!s.exceed.empty()) {
+        fmt::print("{:<28} {:>8} {:>8} {:>12} {:>27}\n", "exceedance (outputs.exceed)", "exceed", "of n", "probability",
+                   "95% CI (Wilson)");
+        for (const auto& x : s.exceed)
+            fmt::print("{:<28} {:>8} {:>8} {:>12} {:>27}\n", "P(" + x.output + " > " + x.limit + ")", x.exceed, x.n,
+                       num(x.probability), "[" + num(x.lo) + ", " + num(x.hi) + "]");
+        if (s.physical_units) fmt::print("(limits and this table in the scene's dimensionless units)\n");
+        fmt::print("\n");
+    }
+    if (!s.conditional.empty()) {
+        // One column per class that occurred: the mean of each scalar given the class (n on top).
+        std::vector<std::string> cls;
+        for (const auto& c : s.conditional)
+            if (std::find(cls.begin(), cls.end(), c.cls) == cls.end()) cls.push_back(c.cls);
+        auto find = [&](const std::string& k, const std::string& out) -> const Summary::Conditional* {
+            for (const auto& c : s.conditional)
+                if (c.cls == k && c.output == out) return &c;
+            return nullptr;
+        };
+        std::string head = fmt::format("{:<16}", "mean given class");
+        std::string counts = fmt::format("{:<16}", "  n");
+        for (const auto& k : cls) {
+            head += fmt::format(" {:>14}", k);
+            std::int64_t n = 0;
+            for (const auto& c : s.conditional)
+                if (c.cls == k) n = std::max(n, c.n);
+            counts += fmt::format(" {:>14}", n);
+        }
+        fmt::print("{}\n{}\n", head, counts);
+        for (const auto& x : s.scalars) {
+            std::string line = fmt::format("{:<16}", x.name);
+            for (const auto& k : cls) {
+                const auto* c = find(k, x.name);
+                line += fmt::format(" {:>14}", c ? num(c->mean) : std::string("-"));
+            }
+            fmt::print("{}\n", line);
+        }
+        if (s.physical_units) fmt::print("(conditional means in the scene's dimensionless units)\n");
+        fmt::print("\n");
+    }
     for (const auto& z : s.sens) {
         if (z.columns.empty()) {  // nothing defined, e.g. a constant output
             fmt::print("sensitivity of {}: not defined ({})\n\n", z.output,
@@ -413,9 +501,9 @@ void print_tables(const Summary& s) {
         fmt::print("bifurcation diagram: {} samples along {}, {} impact speeds (from {})\n\n", s.bif_samples, s.bif_input,
                    s.bif_points, s.bif_source);
     if (!s.conv_n.empty()) {
-        fmt::print("convergence of {} (target CI {} {}; {})\n", s.conv_output, s.conv_output.empty() ? "" : "width", num(s.conv_target),
-                   s.conv_stop);
-        fmt::print("  {:>10} {:>12} {:>10}\n", "N", "CI width", "wall s");
+        fmt::print("convergence of {} (target {} {}; {})\n", s.conv_output, s.conv_measure == "st_width" ? "widest ST CI" : "CI half-width",
+                   num(s.conv_target), s.conv_stop);
+        fmt::print("  {:>10} {:>12} {:>10}\n", "N", s.conv_measure == "st_width" ? "ST CI width" : "CI half-w.", "wall s");
         for (std::size_t b = 0; b < s.conv_n.size(); ++b)
             fmt::print("  {:>10} {:>12} {:>10}\n", num(s.conv_n[b]), num(b < s.conv_width.size() ? s.conv_width[b] : NAN),
                        num(b < s.conv_wall.size() ? s.conv_wall[b] : NAN));
@@ -458,6 +546,28 @@ void print_json(const Summary& s) {
         for (std::size_t k = 0; k + 1 < s.prob_ci.size(); k += 2)
             w.begin_array().value(s.prob_ci[k]).value(s.prob_ci[k + 1]).end_array();
         w.end_array().end_object();
+    }
+    if (!s.exceed.empty()) {
+        w.key("exceed").begin_array();
+        for (const auto& x : s.exceed) {
+            w.begin_object().field("output", x.output).field("limit", std::stod(x.limit)).field("exceed", x.exceed);
+            w.field("n", x.n).field("probability", x.probability);
+            w.key("ci").begin_array().value(x.lo).value(x.hi).end_array().end_object();
+        }
+        w.end_array();
+    }
+    if (!s.conditional.empty()) {
+        w.key("conditional").begin_object();
+        std::vector<std::string> done;
+        for (const auto& c : s.conditional) {
+            if (std::find(done.begin(), done.end(), c.cls) != done.end()) continue;
+            done.push_back(c.cls);
+            w.key(c.cls).begin_object();
+            for (const auto& d : s.conditional)
+                if (d.cls == c.cls) w.key(d.output).begin_object().field("mean", d.mean).field("std", d.std).field("n", d.n).end_object();
+            w.end_object();
+        }
+        w.end_object();
     }
     w.key("sensitivity").begin_object();
     for (const auto& z : s.sens) {

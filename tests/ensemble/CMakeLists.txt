@@ -105,3 +105,9 @@ set_tests_properties("ensemble: a [design.target] run grows in doubling batches 
 
 # Scenes in physical units (issue 7).
 include(${CMAKE_CURRENT_SOURCE_DIR}/physical.cmake)
+
+# tribomc summary shows the exceedance probabilities and the class-conditional statistics.
+add_test(NAME "summary: exceedance probabilities and class-conditional means, text and --json, equal numpy on /samples"
+         COMMAND ${_py3} ${CMAKE_CURRENT_SOURCE_DIR}/check_summary.py $<TARGET_FILE:tribomc> ${CMAKE_CURRENT_BINARY_DIR}/summary)
+set_tests_properties("summary: exceedance probabilities and class-conditional means, text and --json, equal numpy on /samples"
+                     PROPERTIES ENVIRONMENT "${TRIBOMC_TEST_ENV}" TIMEOUT 120)

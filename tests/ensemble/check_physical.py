@@ -220,7 +220,10 @@ def main():
               "uncertain Omega: t* varies per sample, P* does not")
     out = summary(tribomc, bb)
     print(out)
-    table = {ln.split()[0]: ln.split() for ln in out.splitlines() if ln and ln.split()[0] in FACTOR}
+    table = {}  # the scalar table: the first line of each name (later tables repeat the names)
+    for ln in out.splitlines():
+        if ln and ln.split()[0] in FACTOR:
+            table.setdefault(ln.split()[0], ln.split())
     for name, unit in (("p_max", "Pa"), ("theta_max", "K"), ("wear_final", "m"), ("v_impact_max", "rad/s")):
         with h5py.File(bb, "r") as f:
             v, _ = converted(f, name)
