@@ -64,6 +64,29 @@ void emit_table(std::string& out, const toml::table& t, const std::string& path)
         if (v.is_table()) emit_table(out, *v.as_table(), path.empty() ? toml_key(k.str()) : path + "." + toml_key(k.str()));
 }
 
+// Decimal digits with an optional sign, fraction and exponent (underscores as TOML allows).
+bool looks_like_number(std::string_view t) {
+    std::size_t i = 0, digits = 0;
+    auto run = [&] {
+        std::size_t n = 0;
+        while (i < t.size() && (std::isdigit(static_cast<unsigned char>(t[i])) || (n > 0 && t[i] == '_'))) ++i, ++n;
+        return n;
+    };
+    if (i < t.size() && (t[i] == '+' || t[i] == '-')) ++i;
+    digits += run();
+    if (digits == 0) return false;
+    if (i < t.size() && t[i] == '.') {
+        ++i;
+        if (run() == 0) return false;
+    }
+    if (i < t.size() && (t[i] == 'e' || t[i] == 'E')) {
+        ++i;
+        if (i < t.size() && (t[i] == '+' || t[i] == '-')) ++i;
+        if (run() == 0) return false;
+    }
+    return i == t.size();
+}
+
 }  // namespace
 
 toml::table parse_toml(std::string_view text, const std::string& origin) {
@@ -116,6 +139,11 @@ void apply_set(toml::table& root, std::string_view assignment) {
     } catch (const toml::parse_error&) {
         is_toml = false;
     }
+    // A number TOML cannot hold (99999999999999999999, 1e400) is not a string the user meant.
+    if (!is_toml && looks_like_number(text))
+        throw ConfigError(std::string(key), std::string(text),
+                          "an integer within +-9223372036854775807 (64 bits) or a float within +-1.8e308",
+                          "number out of range");
 
     toml::table* t = &root;
     std::string path;
