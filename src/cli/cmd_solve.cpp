@@ -3,10 +3,13 @@
 // replays sample I of an ensemble file with its full event log (DESIGN.md "Command line").
 #include <hdf5.h>
 
+#include <cerrno>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <optional>
+#include <limits>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -24,14 +27,30 @@ namespace {
 
 using namespace tribomc;
 
+constexpr long long kNoSample = std::numeric_limits<long long>::min();
+
 struct SolveArgs {
     std::string input;
     std::vector<std::string> sets;
     std::string times;
     bool json = false;
     std::string out;
-    long long sample = -1;
+    std::string sample_text;       // --sample I as given
+    long long sample = kNoSample;  // parsed: kNoSample when not given; any given value is checked
 };
+
+// --sample I: an integer that fits (a value CLI11 would saturate, like 99999999999999999999, is
+// named as given); read_stored_sample checks 0 <= I < N against the file.
+long long parse_sample(const std::string& t) {
+    if (t.empty()) return kNoSample;
+    const std::string allowed = "an index 0 <= I < N, N the result file's number of samples";
+    errno = 0;
+    char* end = nullptr;
+    const long long v = std::strtoll(t.c_str(), &end, 10);
+    if (end == t.c_str() || *end != '\0') throw ConfigError("--sample", t, allowed, "not an integer");
+    if (errno == ERANGE || v == kNoSample) throw ConfigError("--sample", t, allowed, "out of range");
+    return v;  // negative too: read_stored_sample names the file's range
+}
 
 std::vector<double> parse_times(const std::string& s) {
     std::vector<double> t;
@@ -234,11 +253,10 @@ void run_solve(const SolveArgs& a) {
     io::Scene sc;
     solver::Problem pr;
     std::string origin = a.input;
-    const bool replay = a.sample >= 0;
+    const bool replay = a.sample != kNoSample;
     std::optional<model::Physical> phys;  // [physical]: the values this trajectory ran at (issue 7)
     if (replay) {
-        if (!io::is_result_file(a.input))
-            throw ConfigError("FILE", a.input, "an HDF5 result file of `tribomc run` (with --sample)");
+        io::require_hdf5_file(a.input, "an HDF5 result file of `tribomc run` (with --sample)");
         const auto st = io::read_stored_sample(a.input, a.sample);
         sc = io::parse_scene(st.scene, a.input + ":scene", a.sets);
         pr = sc.problem;
@@ -295,8 +313,11 @@ const cli::Registrar reg(20, [](CLI::App& app) {
     cmd->add_option("--times", args.times, "output times T1,T2,... for the series (default: the scene's [outputs])");
     cmd->add_flag("--json", args.json, "print one JSON object: params, effects, status, events, orbit, series, scalars, work");
     cmd->add_option("--out", args.out, "also write the trajectory (series, events, scalars) to FILE.h5");
-    cmd->add_option("--sample", args.sample, "replay sample I of the result file INPUT with its full event log");
-    cmd->callback([] { run_solve(args); });
+    cmd->add_option("--sample", args.sample_text, "replay sample I of the result file INPUT with its full event log");
+    cmd->callback([] {
+        args.sample = parse_sample(args.sample_text);
+        run_solve(args);
+    });
 });
 
 }  // namespace

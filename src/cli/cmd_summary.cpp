@@ -620,7 +620,12 @@ tribomc::cli::Registrar reg(40, [](CLI::App& app) {
                     "(a scene with [physical])")
         ->check(CLI::IsMember({"dimensionless", "physical"}));
     sub->callback([path, json, units] {
-        Summary s = load(*path);
+        Summary s;
+        try {
+            s = load(*path);
+        } catch (const tribomc::io::H5Error& e) {  // a damaged or foreign HDF5 file is bad input
+            throw tribomc::ConfigError("FILE", *path, "a result file of tribomc run", e.what());
+        }
         if (*units == "physical") to_physical_units(s);
         if (*json) print_json(s);
         else print_tables(s);

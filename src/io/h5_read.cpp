@@ -27,8 +27,8 @@ void require_hdf5_file(const std::string& path, const std::string& allowed) {
     if (!is_hdf5(path)) throw ConfigError("FILE", path, allowed, "not an HDF5 file");
 }
 
-StoredSample read_stored_sample(const std::string& path, std::int64_t index) {
-    require_hdf5_file(path);
+namespace {
+StoredSample read_sample(const std::string& path, std::int64_t index) {
     Handle f = open_file(path, false);
     if (!has_attr(f, "scene") || !exists(f, "inputs/values") || !exists(f, "samples/status"))
         throw ConfigError("FILE", path, "an HDF5 result file of tribomc run", "no scene attribute or /inputs");
@@ -38,7 +38,7 @@ StoredSample read_stored_sample(const std::string& path, std::int64_t index) {
     s.n_samples = read_attr_int(f, "n_samples");
     if (index < 0 || index >= s.n_samples)
         throw ConfigError("--sample", std::to_string(index), "0 <= I < " + std::to_string(s.n_samples),
-                          "no such sample in " + path);
+                          index < 0 ? "negative" : "no such sample in " + path);
     s.index = index;
     s.names = read_strings(f, "inputs/names");
     s.inputs.assign(s.names.size(), 0.0);
@@ -87,6 +87,16 @@ StoredSample read_stored_sample(const std::string& path, std::int64_t index) {
         }
     }
     return s;
+}
+}  // namespace
+
+StoredSample read_stored_sample(const std::string& path, std::int64_t index) {
+    require_hdf5_file(path);
+    try {
+        return read_sample(path, index);
+    } catch (const H5Error& e) {  // a damaged file, or one that is not quite a result file
+        throw ConfigError("FILE", path, "an HDF5 result file of tribomc run", e.what());
+    }
 }
 
 }  // namespace tribomc::io
