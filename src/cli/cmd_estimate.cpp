@@ -1,6 +1,7 @@
 // `tribomc estimate --x X [--set ...] [--json]`: the paper's closed-form k and T (eqs. 27–30),
 // as printed and as corrected (MODEL.md "Periodic orbits"). x < −1 selects the two-impact formulas.
 #include <cmath>
+#include <initializer_list>
 #include <cstdio>
 #include <string>
 #include <vector>
@@ -28,8 +29,21 @@ void run_estimate(const EstimateArgs& a) {
             throw ConfigError("--set", kv, "model.NAME=VALUE only: the estimates depend on the model parameters alone");
     const io::Scene sc = io::parse_scene("[model]\n", "<estimate>", a.sets);
     const auto& p = sc.problem.params;
+    if (p.kind != model::ModelKind::Bush)
+        throw ConfigError("model.kind", p.kind == model::ModelKind::Ishigami ? "\"ishigami\"" : "\"gfunction\"",
+                          "\"bush\": eqs. 27-30 estimate the bush model's orbits");
+    // A huge |x| overflows the estimates (sqrt(2(1 - x)) = inf, then inf - inf): bad input, not NaN output.
+    auto finite = [&](std::initializer_list<std::pair<const char*, double>> vs) {
+        for (const auto& [name, v] : vs)
+            if (!std::isfinite(v))
+                throw ConfigError("--x", format_number(a.x),
+                                  "-1 <= x < 1 (one impact) or x < -1 (two impacts), with |x| small enough that every "
+                                  "estimate is a finite number",
+                                  std::string(name) + " = " + format_number(v));
+    };
     if (a.x >= -1.0) {
         const auto e = model::estimate_one_impact(a.x, p);
+        finite({{"tau20", e.tau20}, {"k", e.k}, {"T (eq. 28)", e.T_printed}, {"T (first order)", e.T_first_order}});
         if (a.json) {
             io::JsonWriter w;
             w.begin_object().field("orbit", "one impact per period (type i)").field("x", e.x).field("tau20", e.tau20);
@@ -49,6 +63,8 @@ void run_estimate(const EstimateArgs& a) {
         }
     } else {
         const auto e = model::estimate_two_impacts(a.x, p);
+        finite({{"tau20", e.tau20}, {"tau10", e.tau10_printed}, {"k (eq. 29)", e.k_printed}, {"k", e.k_consistent},
+                {"v(0) (eq. 30)", e.v0_printed}, {"v(0)", e.v0_consistent}});
         if (a.json) {
             io::JsonWriter w;
             w.begin_object().field("orbit", "two impacts per period (type iii)").field("x", e.x).field("tau20", e.tau20);

@@ -127,6 +127,10 @@ int run_command(const tribomc::ensemble::RunOptions& o) {
         if (size > 1 && provided < MPI_THREAD_MULTIPLE)
             throw std::runtime_error("this MPI library does not provide MPI_THREAD_MULTIPLE, which the "
                                      "scheduler's server thread on rank 0 needs");
+        if (o.chunks.min_chunk > o.chunks.max_chunk)  // the same on every rank: one message
+            throw tribomc::ConfigError("--min-chunk", std::to_string(o.chunks.min_chunk),
+                                       "--min-chunk <= --max-chunk = " + std::to_string(o.chunks.max_chunk),
+                                       "larger than --max-chunk");
         const auto rep = tribomc::ensemble::run_ensemble(MPI_COMM_WORLD, o);
         code = rep.exit_code;
     } catch (const tribomc::ConfigError& e) {

@@ -2,9 +2,13 @@
 // the accuracy–cost study (issue 3 item 5; solver/work_precision.hpp). Writes DIR/work_precision.csv
 // and, when Debian's python3 with matplotlib is there, DIR/work_precision.png via
 // scripts/plot_work_precision.py (docs/work-precision.md).
+#include <unistd.h>
+
 #include <algorithm>
+#include <cerrno>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <string>
@@ -51,7 +55,25 @@ std::string shell_quote(const std::string& s) {
     return r + "'";
 }
 
+// --out must be a folder or a path where one can be made, checked before the study (minutes)
+// runs: the nearest existing ancestor must be a folder this user can write to.
+void check_out_dir(const std::string& out) {
+    const std::string allowed = "a folder, or a path where one can be created";
+    std::error_code ec;
+    fs::path p = fs::path(out);
+    if (fs::exists(p, ec) && !fs::is_directory(p, ec)) throw ConfigError("--out", out, allowed, "a file, not a folder");
+    fs::path q = p;
+    while (!q.empty() && !fs::exists(q, ec)) q = q.parent_path();
+    if (q.empty()) q = ".";
+    if (!fs::is_directory(q, ec)) throw ConfigError("--out", out, allowed, q.string() + " is a file, not a folder");
+    if (::access(q.c_str(), W_OK | X_OK) != 0)
+        throw ConfigError("--out", out, allowed, "folder " + q.string() + ": " + std::strerror(errno));
+}
+
 void run_wp(const WpArgs& a) {
+    check_out_dir(a.out);
+    if (!a.plot_script.empty() && !fs::is_regular_file(a.plot_script))
+        throw ConfigError("--plot-script", a.plot_script, "the path of scripts/plot_work_precision.py", "no such file");
     const io::Scene sc = io::load_scene(a.scene, a.sets);
     if (!sc.problem.effects.heat)
         throw ConfigError("effects.heat", "false", "true (the study sweeps the heat methods; set model.gamma1 > 0)");
