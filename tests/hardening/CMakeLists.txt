@@ -13,7 +13,7 @@ set_tests_properties("hardening: the saved fuzz corpus replays through parse_sce
                      PROPERTIES LABELS "hardening;io" TIMEOUT 300)
 
 set(_py /usr/bin/python3)
-foreach(group check solve run estimate summary)
+foreach(group check solve run estimate summary work-precision)
   add_test(NAME "hardening: bad input to tribomc ${group} exits 2 with one line naming key, value and allowed"
            COMMAND ${_py} ${CMAKE_CURRENT_SOURCE_DIR}/cli_bad_input.py $<TARGET_FILE:tribomc>
                    ${CMAKE_CURRENT_BINARY_DIR}/bad_${group} ${group})

@@ -1,7 +1,7 @@
 #!/usr/bin/python3
 """Bad input at the command line, whole-program (issue 6 item 1; docs/hardening.md).
 
-Every case (64) runs the built `tribomc` binary (`run` under `mpirun -q -n 2`) on a bad scene, a bad
+Every case (88) runs the built `tribomc` binary (`run` under `mpirun -q -n 2`) on a bad scene, a bad
 --set value, a bad option or a bad output path, and asserts what the issue asks of every one:
 
   * exit status 2;
@@ -16,7 +16,7 @@ cases are about the program: the subcommands, the files, MPI, exit codes.
 A case marked `xfail` documents a known gap (with the file to fix): it must still fail, and
 is reported as XFAIL; when it starts to pass it is reported as XPASS so the mark can go.
 
-usage: cli_bad_input.py TRIBOMC WORKDIR [GROUP...]   (groups: check solve run estimate summary)
+usage: cli_bad_input.py TRIBOMC WORKDIR [GROUP...]   (groups: check solve run estimate summary work-precision)
 """
 import hashlib
 import os
@@ -78,6 +78,8 @@ FILES = {
     "saltelli0.toml": BUSH + '[design]\nkind = "saltelli"\nsamples = 64\n',
     "corr-morris.toml": BUSH + UNIFORM_K + '[uncertain.eps]\ndistribution = "uniform"\nlower = 0.005\nupper = 0.02\n'
                         '[correlation]\nrank = [[1.0, 0.3], [0.3, 1.0]]\n[design]\nkind = "morris"\n',
+    "direct.toml": '[model]\ngamma1 = 0.5\n[solver]\nheat = "direct"\nhorizon = 100.0\n',
+    "heat.toml": "[model]\ngamma1 = 0.5\n[solver]\nhorizon = 5.0\n",
     "existing.h5": b"precious bytes, not to be touched\n",
     "a-file": "a plain file, used as if it were a folder\n",
     "emptydir/": None,
@@ -125,7 +127,15 @@ CASES = [
      ["model.kk = 0.9", "did you mean model.k?"]),
     ("check", "--set without '='", ["T", "check", "bush.toml", "--set", "model.k"], ["--set = model.k", "missing '='"]),
     ("check", "--set huge integer", ["T", "check", "bush.toml", "--set", "design.samples=99999999999999999999"],
-     ["design.samples", "99999999999999999999"]),
+     ["design.samples = 99999999999999999999", "number out of range", "9223372036854775807"]),
+    ("check", "--set float that overflows", ["T", "check", "bush.toml", "--set", "design.samples=1e400"],
+     ["design.samples = 1e400", "number out of range", "1.8e308"]),
+    ("check", "--set negative float that overflows", ["T", "check", "bush.toml", "--set", "model.k=-1e400"],
+     ["model.k = -1e400", "number out of range"]),
+    ("check", "direct heat step too small for the horizon", ["T", "check", "direct.toml", "--set", "solver.direct_step=1e-5"],
+     ["solver.direct_step = 1e-05", "more than 2e6", "5e-05 <= direct_step <= 1", "solver.horizon = 100"]),
+    ("check", "direct heat step above 1", ["T", "check", "direct.toml", "--set", "solver.direct_step=2"],
+     ["solver.direct_step = 2", "larger than 1", "direct_step <= 1"]),
     # ---- solve ----------------------------------------------------------------------------------
     ("solve", "bad scene", ["T", "solve", "unknown-key.toml"], ["solver.horizn = 50", "did you mean solver.horizon?"]),
     ("solve", "--set out of range", ["T", "solve", "bush.toml", "--set", "model.omega_t=-1"],
@@ -140,6 +150,15 @@ CASES = [
     ("solve", "replay: --sample out of range", ["T", "solve", "result.h5", "--sample", "1000000"],
      ["--sample = 1000000", "0 <= I < 32"], {"same": ["result.h5"]}),
     ("solve", "replay: --sample missing", ["T", "solve", "result.h5"], ["--sample", "0 <= I < N"], {"same": ["result.h5"]}),
+    ("solve", "replay: --sample -1", ["T", "solve", "result.h5", "--sample", "-1"], ["--sample = -1", "0 <= I < 32"],
+     {"same": ["result.h5"]}),
+    ("solve", "replay: --sample N (one past the last)", ["T", "solve", "result.h5", "--sample", "32"],
+     ["--sample = 32", "0 <= I < 32"], {"same": ["result.h5"]}),
+    ("solve", "replay: --sample that overflows", ["T", "solve", "result.h5", "--sample", "99999999999999999999"],
+     ["--sample = 99999999999999999999", "out of range", "0 <= I < N"], {"same": ["result.h5"]}),
+    ("solve", "replay: a missing file", ["T", "solve", "no-such.h5", "--sample", "0"], ["FILE = no-such.h5", "no such file"]),
+    ("solve", "replay: a truncated result file", ["T", "solve", "truncated.h5", "--sample", "0"],
+     ["FILE = truncated.h5", "truncated"], {"same": ["truncated.h5"]}),
     ("solve", "binary input", ["T", "solve", "binary.toml"], ["binary.toml", "binary data"]),
     # ---- run (2 ranks) ----------------------------------------------------------------------------
     ("run", "bad scene, no output file", ["RUN", "unknown-key.toml", "--out", "r1.h5"], ["solver.horizn = 50"],
@@ -165,11 +184,17 @@ CASES = [
      ["--out = existing.h5", "not"], {"same": ["existing.h5"]}),
     ("run", "--force onto a directory", ["RUN", "ishigami.toml", "--out", "emptydir", "--force"],
      ["--out = emptydir", "directory"]),
-    ("run", "--out in a missing folder", ["RUN", "ishigami.toml", "--out", "no-dir/r.h5"], ["--out = no-dir/r.h5"],
-     {"absent": ["no-dir"], "xfail": "exit 1, 'HDF5: creating no-dir/r.h5.tmp failed' from each rank: "
-                                     "src/ensemble/run.cpp should check the folder and throw ConfigError"}),
-    ("run", "--out under a plain file", ["RUN", "ishigami.toml", "--out", "a-file/r.h5"], ["--out = a-file/r.h5"],
-     {"same": ["a-file"], "xfail": "exit 1 from each rank, as above"}),
+    ("run", "--out in a missing folder", ["RUN", "ishigami.toml", "--out", "no-dir/r.h5"],
+     ["--out = no-dir/r.h5", "does not exist"], {"absent": ["no-dir"]}),
+    ("run", "--out under a plain file", ["RUN", "ishigami.toml", "--out", "a-file/r.h5"],
+     ["--out = a-file/r.h5", "not a folder"], {"same": ["a-file"]}),
+    ("run", "direct heat step too small for the horizon",
+     ["RUN", "direct.toml", "--set", "solver.direct_step=1e-5", "--out", "r5.h5"],
+     ["solver.direct_step = 1e-05", "more than 2e6"], {"absent": ["r5.h5", "r5.h5.tmp"]}),
+    ("run", "--min-chunk above --max-chunk", ["RUN", "ishigami.toml", "--out", "r6.h5", "--min-chunk", "100", "--max-chunk", "10"],
+     ["--min-chunk = 100", "--max-chunk = 10"], {"absent": ["r6.h5", "r6.h5.tmp"]}),
+    ("run", "--set that overflows", ["RUN", "ishigami.toml", "--set", "design.samples=99999999999999999999", "--out", "r7.h5"],
+     ["design.samples = 99999999999999999999", "number out of range"], {"absent": ["r7.h5", "r7.h5.tmp"]}),
     ("run", "--max-chunk 0", ["RUN", "ishigami.toml", "--out", "r4.h5", "--max-chunk", "0"], ["--max-chunk", "0"],
      {"absent": ["r4.h5"]}),
     # ---- estimate ---------------------------------------------------------------------------------
@@ -182,12 +207,36 @@ CASES = [
      ["model.omega0_sq = -1", "omega0_sq >= 0"]),
     ("estimate", "--set a key that is not a model parameter", ["T", "estimate", "--x", "0.5", "--set", "design.samples=4"],
      ["design.samples"]),
+    ("estimate", "--x so negative that the estimates overflow", ["T", "estimate", "--x", "-1e308"],
+     ["--x = -1e+308", "tau20 = inf", "finite"]),
+    ("estimate", "--set model.kind of a test model", ["T", "estimate", "--x", "0.5", "--set", 'model.kind="ishigami"'],
+     ['model.kind = "ishigami"', '"bush"']),
+    ("estimate", "--set a number that overflows", ["T", "estimate", "--x", "0.5", "--set", "model.k=1e400"],
+     ["model.k = 1e400", "number out of range"]),
     # ---- summary ----------------------------------------------------------------------------------
     ("summary", "a scene instead of a result file", ["T", "summary", "ishigami.toml"], ["FILE = ishigami.toml", "not an HDF5 file"]),
-    ("summary", "missing file", ["T", "summary", "no-such.h5"], ["FILE = no-such.h5"]),
+    ("summary", "missing file", ["T", "summary", "no-such.h5"], ["FILE = no-such.h5", "no such file"]),
+    ("summary", "a directory", ["T", "summary", "emptydir"], ["FILE = emptydir", "is a directory"]),
+    ("summary", "a truncated HDF5 file", ["T", "summary", "truncated.h5"], ["FILE = truncated.h5", "truncated"],
+     {"same": ["truncated.h5"]}),
     ("summary", "empty file", ["T", "summary", "empty.toml"], ["FILE = empty.toml", "not an HDF5 file"]),
     ("summary", "an HDF5 file that is not a result file", ["T", "summary", "trajectory.h5"],
      ["FILE = trajectory.h5", "no scene attribute"], {"same": ["trajectory.h5"]}),
+    # ---- work-precision (every case must fail before the study runs) -------------------------------
+    ("work-precision", "heat off", ["T", "work-precision", "bush.toml", "--out", "wp"], ["effects.heat = false"],
+     {"absent": ["wp"]}),
+    ("work-precision", "missing scene", ["T", "work-precision", "no-such.toml", "--out", "wp"], ["no-such.toml", "cannot open"],
+     {"absent": ["wp"]}),
+    ("work-precision", "--out under a plain file", ["T", "work-precision", "heat.toml", "--out", "a-file/wp"],
+     ["--out = a-file/wp", "not a folder"], {"same": ["a-file"]}),
+    ("work-precision", "--out is a plain file", ["T", "work-precision", "heat.toml", "--out", "a-file"],
+     ["--out = a-file", "not a folder"], {"same": ["a-file"]}),
+    ("work-precision", "--repeats 0", ["T", "work-precision", "heat.toml", "--out", "wp", "--repeats", "0"],
+     ["--repeats = 0", "1 <= repeats <= 100"], {"absent": ["wp"]}),
+    ("work-precision", "--method unknown", ["T", "work-precision", "heat.toml", "--out", "wp", "--method", "rk4"],
+     ["--method = rk4", "modal-memory"], {"absent": ["wp"]}),
+    ("work-precision", "--plot-script missing", ["T", "work-precision", "heat.toml", "--out", "wp", "--plot-script", "no.py"],
+     ["--plot-script = no.py", "no such file"], {"absent": ["wp"]}),
 ]
 
 
@@ -212,7 +261,7 @@ def strip_mpirun(lines):
 
 def main():
     tribomc, work = os.path.abspath(sys.argv[1]), os.path.abspath(sys.argv[2])
-    groups = set(sys.argv[3:]) or {"check", "solve", "run", "estimate", "summary"}
+    groups = set(sys.argv[3:]) or {"check", "solve", "run", "estimate", "summary", "work-precision"}
     env = dict(os.environ, OMPI_ALLOW_RUN_AS_ROOT="1", OMPI_ALLOW_RUN_AS_ROOT_CONFIRM="1",
                OMPI_MCA_rmaps_base_oversubscribe="1")
     mpirun = shutil.which("mpirun") or "mpirun"
@@ -228,9 +277,12 @@ def main():
     if groups & {"run", "solve"}:
         subprocess.run([mpirun, "-q", "-n", "2", tribomc, "run", "ishigami.toml", "--out", "result.h5", "--quiet"],
                        cwd=work, env=env, check=True)
-    if "summary" in groups:
+    if groups & {"summary", "solve"}:
         subprocess.run([tribomc, "solve", "bush.toml", "--out", "trajectory.h5"], cwd=work, env=env, check=True,
                        stdout=subprocess.DEVNULL)
+        # An HDF5 file cut short (a copy that stopped, a full disk): the signature is there, the rest is not.
+        with open(os.path.join(work, "trajectory.h5"), "rb") as f, open(os.path.join(work, "truncated.h5"), "wb") as g:
+            g.write(f.read()[:3000])
 
     failures, n, xfails = [], 0, 0
     for case in CASES:
