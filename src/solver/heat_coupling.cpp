@@ -31,6 +31,8 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdint>
+#include <cstring>
 #include <limits>
 #include <memory>
 #include <numeric>
@@ -271,7 +273,7 @@ public:
         max_step_ = lmax > 0.0 ? kn.stability / lmax : std::numeric_limits<double>::infinity();
         a_.assign(static_cast<std::size_t>(F_.n), 0.0);
         a_prev_ = a_;
-        for (auto* v : {&xs_, &es_, &rs_, &ps_}) v->setZero(F_.n);
+        for (auto* v : {&xs_, &rs_, &ps_}) v->setZero(F_.n);
         work_.assign(static_cast<std::size_t>(kMaxDeg + 3), 0.0);
         ns_ = static_cast<int>(slam_.size());
         // Prefix power sums for the modes with λΔ < 1 (see in_step); only over λ ≤ 1e15 so that
@@ -377,13 +379,17 @@ public:
     }
 
     double max_step() const override { return max_step_; }
+    double step_ladder() const override { return F_.n > 0 ? kLadder : 0.0; }
     std::vector<double> breakpoints() const override { return h_.breakpoints(); }
     int modes() const override { return modes_; }
     long work() const override { return updates_; }
 
 private:
     static constexpr int kMaxProbes = 4;
-    static constexpr int kTerms = 19;  // Taylor terms for λΔ < 1: 1/19! ≈ 8e-18
+    static constexpr int kTerms = 19;
+    // Step sizes 2^(k/8): 8 rungs per octave (steps at most 9 % below what the error control
+    // allows), so that kernel_sums' entries serve the stages of many steps.
+    static constexpr double kLadder = 8.0;  // Taylor terms for λΔ < 1: 1/19! ≈ 8e-18
     // Probe i decays at rate (i + 1)·kProbeRate: bounded states (|y| ≤ max Q/ρ), distinct over a step.
     static constexpr double kProbeRate = 0.5;
 
@@ -507,71 +513,23 @@ private:
                         c1[static_cast<std::size_t>(i)] += b1[static_cast<std::size_t>(k)] * bk;
                     }
         }
-        // Kernel sums over the fast modes: Σ w e^{−λΔ} a0 and Bk = Σ w·k!·φ_{k+1}(−λΔ).
-        const std::vector<double>& w = theta ? F_.wt : F_.wp;
-        std::array<double, kMaxProbes + 3> Bk{};
-        double Afree = 0.0, ph[kMaxDeg + 3];
-        const int jdead = F_.first_at_least(kDead / delta);
-        // Modes with λΔ < 1 by their Taylor series in Δ over prefix power sums (kTerms terms:
-        // (λΔ)^i/i! < 1e-17 beyond), instead of one exponential each:
-        //   Σ w·a·e^{−λΔ} = Σ_i (−Δ)^i/i!·Σ w·a·λ^i,  Σ w·k!φ_{k+1}(−λΔ) = Σ_i (−Δ)^i·k!/(i+k+1)!·Σ w·λ^i.
-        const int j1 = std::min(jpow_, F_.first_at_least(1.0 / delta));
-        if (j1 > 0) {
-            const std::size_t st = static_cast<std::size_t>(jpow_ + 1), J = static_cast<std::size_t>(j1);
-            const std::vector<double>& Wv = theta ? Wt_ : Wp_;
-            ensure_pow(j1);
-            const double* Av = (theta ? At_ : Ap_).data() + J * kTerms;
+        // Kernel sums over the fast modes: Afree = Σ w e^{−λΔ} a0 (the state's part) and
+        // Bk = Σ w·k!·φ_{k+1}(−λΔ), which depend on Δ only and are cached (kernel_sums).
+        const KernelSums& S = kernel_sums(delta, deg, theta);
+        const std::array<double, kMaxProbes + 3>& Bk = S.Bk;
+        double Afree = 0.0;
+        if (S.j1 > 0) {
+            // modes with λΔ < 1: Σ w·a·e^{−λΔ} = Σ_i (−Δ)^i/i!·Σ w·a·λ^i over the prefix power sums
+            ensure_pow(S.j1);
+            const double* Av = (theta ? At_ : Ap_).data() + static_cast<std::size_t>(S.j1) * kTerms;
             double di = 1.0;  // (−Δ)^i
-            for (int i = 0; i < kTerms; ++i, di *= -delta) {
-                const double Wi = Wv[static_cast<std::size_t>(i) * st + J];
-                Afree += di * kInvFact[static_cast<std::size_t>(i)] * Av[i];
-                for (int k = 0; k <= deg; ++k)
-                    Bk[static_cast<std::size_t>(k)] += di * fact(k) * kInvFact[static_cast<std::size_t>(i + k + 1)] * Wi;
-            }
+            for (int i = 0; i < kTerms; ++i, di *= -S.delta) Afree += di * kInvFact[static_cast<std::size_t>(i)] * Av[i];
         }
-        const int nm = jdead - j1;
-        if (nm > 0 && F_.lam[static_cast<std::size_t>(j1)] * delta >= 1.0) {
-            // 1 ≤ λΔ < 40: one exponential per mode, vectorised (Eigen's packet exp), then the
-            // forward recurrence φ_{k+1} = (1/k! − φ_k)/x of phi_small, mode-parallel.
-            using Arr = Eigen::ArrayXd;
-            const Eigen::Map<const Arr> lam(F_.lam.data() + j1, nm), wv(w.data() + j1, nm), av(a_.data() + j1, nm);
-            auto x = xs_.head(nm);
-            auto e = es_.head(nm);
-            auto r = rs_.head(nm);
-            auto ph1 = ps_.head(nm);
-            x = lam * delta;
-            e = (-x).exp();
-            r = x.inverse();
-            Afree += (wv * av * e).sum();
-            ph1 = (1.0 - e) * r;  // φ1
-            Bk[0] += (wv * ph1).sum();
-            for (int k = 1; k <= deg; ++k) {
-                ph1 = (kInvFact[static_cast<std::size_t>(k)] - ph1) * r;  // φ_{k+1}
-                Bk[static_cast<std::size_t>(k)] += fact(k) * (wv * ph1).sum();
-            }
-        } else {
-            for (int j = j1; j < jdead; ++j) {
-                const double x = F_.lam[static_cast<std::size_t>(j)] * delta;
-                phi_small(x, deg + 1, ph);
-                const double wj = w[static_cast<std::size_t>(j)];
-                Afree += wj * ph[0] * a_[static_cast<std::size_t>(j)];
-                for (int k = 0; k <= deg; ++k) Bk[static_cast<std::size_t>(k)] += wj * fact(k) * ph[k + 1];
-            }
-        }
-        if (jdead < F_.n) {
-            // e^{−x} ≈ 0: k!·φ_{k+1}(−x) = Σ_{i≤k} (−1)^{k−i}·(k!/i!)·x^{i−k−1}.
-            const double lJ = F_.lam[static_cast<std::size_t>(jdead)], r = 1.0 / (lJ * delta);
-            double rS[kMaxProbes + 4];  // r^m·Ŝ_m, m = 1..deg+1
-            double rm = 1.0;
-            for (int m = 1; m <= deg + 1; ++m) {
-                rm *= r;
-                rS[m] = rm * (theta ? F_.st(m, jdead) : F_.sp(m, jdead));
-            }
-            for (int k = 0; k <= deg; ++k) {
-                double s = 0.0;
-                for (int i = 0; i <= k; ++i) s += ((k - i) % 2 ? -1.0 : 1.0) * fact(k) * kInvFact[static_cast<std::size_t>(i)] * rS[k + 1 - i];
-                Bk[static_cast<std::size_t>(k)] += s;  // Σ w/(λΔ)^m = r^m·Ŝ_m
-            }
+        if (S.jdead > S.j1) {
+            const int nm = S.jdead - S.j1;
+            const std::vector<double>& w = theta ? F_.wt : F_.wp;
+            const Eigen::Map<const Eigen::ArrayXd> wv(w.data() + S.j1, nm), av(a_.data() + S.j1, nm), ev(S.e.data(), nm);
+            Afree += (wv * av * ev).sum();
         }
         double F0 = 0.0, F1 = 0.0;
         for (int k = 0; k <= deg; ++k) {
@@ -580,6 +538,101 @@ private:
         }
         T += delta * F1;
         return Afree + delta * F0;
+    }
+
+    // The Δ-only part of in_step: the φ-sums Bk and the factors e^{−λΔ} of the modes with
+    // 1 ≤ λΔ < 40. Δ is first rounded to 36 significant bits (a relative 1.5e-11, far below any
+    // time resolution the RK has), so that the same stage offset c_i·h of steps of one size h
+    // (solver steps come from a ladder of sizes, step_ladder()) finds its entry again: the
+    // exponentials are then not recomputed for every stage of every step.
+    struct KernelSums {
+        double delta = -1.0;
+        int deg = -1;
+        bool theta = false;
+        int j1 = 0, jdead = 0;
+        std::array<double, kMaxProbes + 3> Bk{};
+        std::vector<double> e;  // e^{−λ_jΔ}, j ∈ [j1, jdead)
+    };
+    static constexpr int kSumsCache = 1024;
+    static double canonical_delta(double d) {
+        std::uint64_t b;
+        std::memcpy(&b, &d, sizeof b);
+        b = (b + (std::uint64_t{1} << 15)) & ~((std::uint64_t{1} << 16) - 1);
+        std::memcpy(&d, &b, sizeof b);
+        return d;
+    }
+    const KernelSums& kernel_sums(double delta_in, int deg, bool theta) const {
+        const double delta = canonical_delta(delta_in);
+        std::uint64_t b;
+        std::memcpy(&b, &delta, sizeof b);
+        const auto slot = static_cast<std::size_t>(((b >> 16) * 0x9E3779B97F4A7C15ull) >> 54) * 2 + (theta ? 1 : 0);
+        KernelSums& S = sums_[slot];
+        if (S.delta == delta && S.deg == deg && S.theta == theta) return S;
+        S.delta = delta;
+        S.deg = deg;
+        S.theta = theta;
+        S.Bk.fill(0.0);
+        const std::vector<double>& w = theta ? F_.wt : F_.wp;
+        S.jdead = F_.first_at_least(kDead / delta);
+        // Modes with λΔ < 1 by their Taylor series in Δ over prefix power sums (kTerms terms:
+        // (λΔ)^i/i! < 1e-17 beyond), instead of one exponential each:
+        //   Σ w·k!φ_{k+1}(−λΔ) = Σ_i (−Δ)^i·k!/(i+k+1)!·Σ w·λ^i.
+        S.j1 = std::min(jpow_, F_.first_at_least(1.0 / delta));
+        if (S.j1 > 0) {
+            const std::size_t st = static_cast<std::size_t>(jpow_ + 1), J = static_cast<std::size_t>(S.j1);
+            const std::vector<double>& Wv = theta ? Wt_ : Wp_;
+            double di = 1.0;  // (−Δ)^i
+            for (int i = 0; i < kTerms; ++i, di *= -delta) {
+                const double Wi = Wv[static_cast<std::size_t>(i) * st + J];
+                for (int k = 0; k <= deg; ++k)
+                    S.Bk[static_cast<std::size_t>(k)] += di * fact(k) * kInvFact[static_cast<std::size_t>(i + k + 1)] * Wi;
+            }
+        }
+        const int nm = S.jdead - S.j1;
+        S.e.resize(static_cast<std::size_t>(std::max(nm, 0)));
+        if (nm > 0 && F_.lam[static_cast<std::size_t>(S.j1)] * delta >= 1.0) {
+            // 1 ≤ λΔ < 40: one exponential per mode, vectorised (Eigen's packet exp), then the
+            // forward recurrence φ_{k+1} = (1/k! − φ_k)/x of phi_small, mode-parallel.
+            using Arr = Eigen::ArrayXd;
+            const Eigen::Map<const Arr> lam(F_.lam.data() + S.j1, nm), wv(w.data() + S.j1, nm);
+            Eigen::Map<Arr> e(S.e.data(), nm);
+            auto x = xs_.head(nm);
+            auto r = rs_.head(nm);
+            auto ph1 = ps_.head(nm);
+            x = lam * delta;
+            e = (-x).exp();
+            r = x.inverse();
+            ph1 = (1.0 - e) * r;  // φ1
+            S.Bk[0] += (wv * ph1).sum();
+            for (int k = 1; k <= deg; ++k) {
+                ph1 = (kInvFact[static_cast<std::size_t>(k)] - ph1) * r;  // φ_{k+1}
+                S.Bk[static_cast<std::size_t>(k)] += fact(k) * (wv * ph1).sum();
+            }
+        } else {
+            double ph[kMaxDeg + 3];
+            for (int j = S.j1; j < S.jdead; ++j) {
+                const double x = F_.lam[static_cast<std::size_t>(j)] * delta;
+                phi_small(x, deg + 1, ph);
+                S.e[static_cast<std::size_t>(j - S.j1)] = ph[0];
+                for (int k = 0; k <= deg; ++k) S.Bk[static_cast<std::size_t>(k)] += w[static_cast<std::size_t>(j)] * fact(k) * ph[k + 1];
+            }
+        }
+        if (S.jdead < F_.n) {
+            // e^{−x} ≈ 0: k!·φ_{k+1}(−x) = Σ_{i≤k} (−1)^{k−i}·(k!/i!)·x^{i−k−1}.
+            const double lJ = F_.lam[static_cast<std::size_t>(S.jdead)], r = 1.0 / (lJ * delta);
+            double rS[kMaxProbes + 4];  // r^m·Ŝ_m, m = 1..deg+1
+            double rm = 1.0;
+            for (int m = 1; m <= deg + 1; ++m) {
+                rm *= r;
+                rS[m] = rm * (theta ? F_.st(m, S.jdead) : F_.sp(m, S.jdead));
+            }
+            for (int k = 0; k <= deg; ++k) {
+                double sum = 0.0;
+                for (int i = 0; i <= k; ++i) sum += ((k - i) % 2 ? -1.0 : 1.0) * fact(k) * kInvFact[static_cast<std::size_t>(i)] * rS[k + 1 - i];
+                S.Bk[static_cast<std::size_t>(k)] += sum;  // Σ w/(λΔ)^m = r^m·Ŝ_m
+            }
+        }
+        return S;
     }
 
     model::LoadHistory h_;
@@ -608,7 +661,8 @@ private:
     // than all jpow_ modes, so they are extended on demand instead of rebuilt in accept_step.
     mutable std::vector<double> Ap_, At_;
     mutable int pow_ok_ = 0;
-    mutable Eigen::ArrayXd xs_, es_, rs_, ps_;  // in_step's work arrays over the fast modes
+    mutable Eigen::ArrayXd xs_, rs_, ps_;  // kernel_sums' work arrays over the fast modes
+    mutable std::vector<KernelSums> sums_ = std::vector<KernelSums>(2 * kSumsCache);
 
     void ensure_pow(int J) const {
         for (; pow_ok_ < J; ++pow_ok_) {

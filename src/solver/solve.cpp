@@ -851,6 +851,7 @@ Hit Driver::rk_advance(double tmax, bool events_on) {
     f(t_, y_.data(), f0_.data());
     ++R_.work.rhs_evals;
     const double hmax = std::min(o_.h_max, cpl_->max_step());
+    const double ladder = cpl_->step_ladder();
     if (!(h_ > 0.0)) h_ = std::min(hmax, 1e-3);
     const double h_seg = h_;  // the step carried over from the last segment
     if (h_evt_ > 0.0) h_ = std::min(h_, h_evt_);
@@ -882,6 +883,7 @@ Hit Driver::rk_advance(double tmax, bool events_on) {
         }
         const double tend = std::min(tmax, next_breakpoint(t));
         double h = o_.fixed_step > 0.0 ? o_.fixed_step : std::min(h_, hmax);
+        if (ladder > 0.0 && o_.fixed_step <= 0.0) h = std::exp2(std::floor(std::log2(h) * ladder) / ladder);
         bool last = false;
         if (t + h >= tend || t + 1.01 * h > tend) {
             h = tend - t;

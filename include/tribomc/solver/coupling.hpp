@@ -48,6 +48,10 @@ public:
                              const double* /*z1*/) {}
     /// Largest stable/accurate step the coupling allows (e.g. 3/λ of the fastest ODE mode), or +inf.
     virtual double max_step() const;
+    /// Step-size ladder: if n > 0 the RK path rounds its proposed step down to a power 2^(k/n)
+    /// (a coupling that caches work per stage offset, like the heat coupling's kernel sums, then
+    /// meets the same offsets again). 0: steps as the error control proposes them.
+    virtual double step_ladder() const { return 0.0; }
     /// Kinks of the coupling's inputs in time (load-table breakpoints): the RK path stops there.
     virtual std::vector<double> breakpoints() const { return {}; }
     /// Heat modes in use (for work counters).
