@@ -15,8 +15,8 @@
 # output file and the cause; for a full disk, after space is freed, `--resume` must finish the
 # file (exit 0, complete = 1) with /inputs and /samples bit-identical to an undisturbed run.
 #
-# Known gaps are reported as XFAIL with the file to fix (the test still fails on anything else);
-# set HARDENING_STRICT=1 to make them fail.
+# Every check is strict now (the last gaps closed with src/ensemble/run.cpp ec43d39). known()
+# stays for a new gap: it reports XFAIL with the file to fix; HARDENING_STRICT=1 makes it fail.
 set -uo pipefail
 bin=$1 scene=$2 dir=$3 mode=$4
 here=$(cd "$(dirname "$0")" && pwd)
@@ -59,8 +59,7 @@ disk-create | disk-finish)
     fail "the message names the cause"
   [ "$(grep -c . err.txt)" -eq 1 ] && ok "one message, not one per rank" || fail "one message, not one per rank"
   if [ "$mode" = disk-create ]; then
-    [ ! -e full.h5.tmp ] && ok "no half-created full.h5.tmp left" ||
-      known "no half-created full.h5.tmp left (src/ensemble/result_file.cpp create_result_file: remove tmp on failure)"
+    [ ! -e full.h5.tmp ] && ok "no half-created full.h5.tmp left" || fail "no half-created full.h5.tmp left"
   else
     [ -e full.h5 ] && [ "$(h5attr full.h5 complete)" = 0 ] && ok "the file is there, complete = 0" ||
       fail "the file is there, complete = 0"
@@ -71,10 +70,6 @@ disk-create | disk-finish)
   if [ "$rc" -eq 0 ] && [ "$(h5attr full.h5 complete)" = 1 ] &&
      /usr/bin/python3 "$cmp_h5" ref.h5 full.h5 --expect-complete >cmp.txt 2>&1; then
     ok "--resume after freeing space finishes the file, /inputs and /samples identical to the undisturbed run"
-  elif [ "$mode" = disk-finish ]; then
-    echo "--- resume: exit $rc"; cat err2.txt; head -5 cmp.txt 2>/dev/null
-    known "--resume after a full disk in the final phase (src/ensemble/run.cpp finish_file: the failed flush left \
-/samples/reason's heap past the end of the file; recreate samples/reason and reserve space before writing)"
   else
     echo "--- resume: exit $rc"; cat err2.txt; head -5 cmp.txt 2>/dev/null
     fail "--resume after freeing space finishes the file identical to the undisturbed run"
@@ -105,8 +100,7 @@ vanished)
   # Noticed while the rows are computed (rank 0 compares the path's device and inode at progress
   # ticks), not only when the final phase fails to reopen the file ("post-pass: HDF5: opening file").
   grep -qiE "vanished|removed|renamed" err.txt && ! grep -q "post-pass" err.txt &&
-    ok "noticed while the rows are computed, and said so" ||
-    known "noticed while the rows are computed, and said so (src/ensemble/run.cpp: compare the path's device and inode at progress ticks)"
+    ok "noticed while the rows are computed, and said so" || fail "noticed while the rows are computed, and said so"
   [ ! -e out ] && ok "nothing re-created the folder" || fail "nothing re-created the folder"
   ;;
 one-rank)
