@@ -275,6 +275,10 @@ void run_solve(const SolveArgs& a) {
             throw ConfigError("--sample", "(missing)", "an index 0 <= I < N: replaying a result file needs --sample I");
         sc = io::load_scene(a.input, a.sets);
         pr = sc.problem;
+        if (pr.params.kind != model::ModelKind::Bush)  // was: the bush at default parameters, silently
+            throw ConfigError("model.kind", pr.params.kind == model::ModelKind::Ishigami ? "\"ishigami\"" : "\"gfunction\"",
+                              "\"bush\", or a result file with --sample I to replay a test-model sample",
+                              "a test model has no trajectory to solve");
         phys = sc.physical;
     }
     pr.effects.events = true;  // one trajectory: always the full event log

@@ -1,7 +1,7 @@
 #!/usr/bin/python3
 """Bad input at the command line, whole-program (issue 6 item 1; docs/hardening.md).
 
-Every case (88) runs the built `tribomc` binary (`run` under `mpirun -q -n 2`) on a bad scene, a bad
+Every case (89) runs the built `tribomc` binary (`run` under `mpirun -q -n 2`) on a bad scene, a bad
 --set value, a bad option or a bad output path, and asserts what the issue asks of every one:
 
   * exit status 2;
@@ -160,6 +160,8 @@ CASES = [
     ("solve", "replay: a truncated result file", ["T", "solve", "truncated.h5", "--sample", "0"],
      ["FILE = truncated.h5", "truncated"], {"same": ["truncated.h5"]}),
     ("solve", "binary input", ["T", "solve", "binary.toml"], ["binary.toml", "binary data"]),
+    ("solve", "a test-model scene (no trajectory)", ["T", "solve", "ishigami.toml"],
+     ['model.kind = "ishigami"', "no trajectory", "--sample"]),
     # ---- run (2 ranks) ----------------------------------------------------------------------------
     ("run", "bad scene, no output file", ["RUN", "unknown-key.toml", "--out", "r1.h5"], ["solver.horizn = 50"],
      {"absent": ["r1.h5", "r1.h5.tmp"]}),
