@@ -147,6 +147,7 @@ struct StepCache {
     double sum_p0 = 0.0, sum_t0 = 0.0;     // Σ w_j a_j(t0)
     double Q0 = 0.0;
     bool valid = false;
+    mutable Eigen::ArrayXd u_;  // work array over the modes
 
     double qhat(double sigma) const {
         double r = 0.0;
@@ -183,15 +184,25 @@ struct StepCache {
             sum_t0 += F.wt[static_cast<std::size_t>(j)] * a0[static_cast<std::size_t>(j)];
         }
         jhi = jx;
-        for (int j = jx; j < F.n; ++j) {
-            const double lam = F.lam[static_cast<std::size_t>(j)], u = 1.0 / (lam * hs);
-            // s_j(0) = Σ_m (−1)^m m!·c_m·u^m / λ (Horner in u)
-            double s = 0.0;
-            for (int m = deg; m >= 0; --m) s = s * (-u) + fact(m) * c[static_cast<std::size_t>(m)];
-            const double dj = a0[static_cast<std::size_t>(j)] - s / lam;
-            d[static_cast<std::size_t>(j)] = dj;
-            const double w = std::max(std::fabs(F.wp[static_cast<std::size_t>(j)]), std::fabs(F.wt[static_cast<std::size_t>(j)]));
-            if (w * std::fabs(dj) > kNegligible) jhi = j + 1;
+        if (jx < F.n) {
+            // d_j = a_j(t0) − s_j(0), s_j(0) = Σ_m (−1)^m m!·c_m·u^m / λ (Horner in u = 1/(λ·hs)),
+            // mode-parallel
+            const int n = F.n - jx;
+            const Eigen::Map<const Eigen::ArrayXd> lam(F.lam.data() + jx, n), a(a0.data() + jx, n);
+            Eigen::Map<Eigen::ArrayXd> dv(d.data() + jx, n);
+            if (u_.size() < F.n) u_.resize(F.n);
+            auto u = u_.head(n);
+            u = (lam * hs).inverse();
+            dv.setConstant(fact(deg) * c[static_cast<std::size_t>(deg)]);
+            for (int m = deg; m-- > 0;) dv = dv * (-u) + fact(m) * c[static_cast<std::size_t>(m)];
+            dv = a - dv / lam;
+            for (int j = F.n; j-- > jx;) {
+                const double w = std::max(std::fabs(F.wp[static_cast<std::size_t>(j)]), std::fabs(F.wt[static_cast<std::size_t>(j)]));
+                if (w * std::fabs(d[static_cast<std::size_t>(j)]) > kNegligible) {
+                    jhi = j + 1;
+                    break;
+                }
+            }
         }
         // Σ_{j≥jx} w_j s_j(σ) = Σ_m (−1)^m G_m·d^mQ̂/dσ^m, G_m = Ŝ_{m+1}[jx]/(λ_jx·(λ_jx·hs)^m).
         Pp.fill(0.0);
@@ -213,8 +224,9 @@ struct StepCache {
 
     // Σ_j wp_j·a_j(t0 + Δ) and Σ_j wt_j·a_j(t0 + Δ) in one pass (the outputs ask for p and θ at
     // the same times: one a_j(Δ) serves both), Δ > 0.
+    // `ex` (if non-null) holds e^{−λ_jΔ} for j < first_at_least(kDead/Δ) (KernelCoupling::decays).
     void eval2(const FastModes& F, const std::vector<double>& a0, double delta, double& rp, double& rt,
-               double* work) const {
+               double* work, const double* ex = nullptr) const {
         const double sigma = delta / hs;
         double sp = 0.0, stt = 0.0;
         for (int k = deg; k >= 0; --k) {
@@ -234,7 +246,8 @@ struct StepCache {
         }
         const int jend = std::min(std::max(jx, F.first_at_least(kDead / delta)), jhi);
         for (int j = jx; j < jend; ++j) {
-            const double e = d[static_cast<std::size_t>(j)] * std::exp(-F.lam[static_cast<std::size_t>(j)] * delta);
+            const double e = d[static_cast<std::size_t>(j)] *
+                             (ex ? ex[j] : std::exp(-F.lam[static_cast<std::size_t>(j)] * delta));
             sp += F.wp[static_cast<std::size_t>(j)] * e;
             stt += F.wt[static_cast<std::size_t>(j)] * e;
         }
@@ -350,19 +363,23 @@ public:
             for (int k = deg; k >= m; --k) s += poly.c[static_cast<std::size_t>(k)] * fact(k) / fact(k - m);
             D[static_cast<std::size_t>(m)] = s;
         }
-        for (int j = 0; j < F_.n; ++j) {
-            const double lam = F_.lam[static_cast<std::size_t>(j)];
-            if (j < post_.jx) {
-                a_[static_cast<std::size_t>(j)] =
-                    heat::advance_mode(a_prev_[static_cast<std::size_t>(j)], lam, h, poly.c.data(), nodes_, work_.data());
-            } else {
-                const double u = 1.0 / (lam * h);
-                double s = 0.0;
-                for (int m = deg; m >= 0; --m) s = s * (-u) + D[static_cast<std::size_t>(m)];
-                const double x = lam * h;
-                const double E = x < 60.0 ? std::exp(-x) : 0.0;  // e^{−60} ≈ 9e-27: the transient is gone
-                a_[static_cast<std::size_t>(j)] = E * post_.d[static_cast<std::size_t>(j)] + s / lam;
-            }
+        for (int j = 0; j < post_.jx; ++j)
+            a_[static_cast<std::size_t>(j)] = heat::advance_mode(a_prev_[static_cast<std::size_t>(j)], F_.lam[static_cast<std::size_t>(j)],
+                                                                 h, poly.c.data(), nodes_, work_.data());
+        if (post_.jx < F_.n) {
+            // a_j(h) = e^{−λh}·d_j + s_j(1), s_j(1) = Σ_m (−1)^m D_m·u^m / λ (u = 1/(λh)), mode-parallel;
+            // e^{−λh} only while λh < 60 (e^{−60} ≈ 9e-27: the transient is gone)
+            const int j0 = post_.jx, n = F_.n - j0;
+            const Eigen::Map<const Eigen::ArrayXd> lam(F_.lam.data() + j0, n), dv(post_.d.data() + j0, n);
+            Eigen::Map<Eigen::ArrayXd> av(a_.data() + j0, n);
+            auto u = rs_.head(n);
+            auto sv = ps_.head(n);
+            u = (lam * h).inverse();
+            sv.setConstant(D[static_cast<std::size_t>(deg)]);
+            for (int m = deg; m-- > 0;) sv = sv * (-u) + D[static_cast<std::size_t>(m)];
+            av = sv / lam;
+            const int nl = std::max(0, std::min(F_.n, F_.first_at_least(60.0 / h)) - j0);
+            if (nl > 0) av.head(nl) += (-(lam.head(nl) * h)).exp() * dv.head(nl);
         }
         updates_ += F_.n;
         t_prev_ = t0;
@@ -404,7 +421,8 @@ private:
             const double dd = t - t_prev_;
             if (!(dd > 0.0)) return theta ? post_.sum_t0 : post_.sum_p0;
             if (!(post_hit_ && dd == post_dd_)) {
-                post_.eval2(F_, a_prev_, dd, post_p_, post_t_, work_.data());
+                const Decays& E = decays(dd);
+                post_.eval2(F_, a_prev_, E.delta, post_p_, post_t_, work_.data(), E.e.data());
                 post_dd_ = dd;
                 post_hit_ = true;
             }
@@ -635,6 +653,29 @@ private:
         return S;
     }
 
+    // e^{−λ_jΔ} for the modes with λΔ < 40 at the output offsets Δ of a step (the grid points
+    // and the 8 sub-samples of rk_record): like the kernel sums, cached per canonical Δ, so the
+    // sub-samples j/8 of steps of one size share them.
+    struct Decays {
+        double delta = -1.0;
+        std::vector<double> e;
+    };
+    const Decays& decays(double delta_in) const {
+        const double delta = canonical_delta(delta_in);
+        std::uint64_t b;
+        std::memcpy(&b, &delta, sizeof b);
+        Decays& D = decays_[static_cast<std::size_t>(((b >> 16) * 0x9E3779B97F4A7C15ull) >> 56)];
+        if (D.delta == delta) return D;
+        D.delta = delta;
+        const int n = F_.first_at_least(kDead / delta);
+        D.e.resize(static_cast<std::size_t>(n));
+        if (n > 0) {
+            const Eigen::Map<const Eigen::ArrayXd> lam(F_.lam.data(), n);
+            Eigen::Map<Eigen::ArrayXd>(D.e.data(), n) = (-(lam * delta)).exp();
+        }
+        return D;
+    }
+
     model::LoadHistory h_;
     double kw_;
     bool wear_;
@@ -663,6 +704,7 @@ private:
     mutable int pow_ok_ = 0;
     mutable Eigen::ArrayXd xs_, rs_, ps_;  // kernel_sums' work arrays over the fast modes
     mutable std::vector<KernelSums> sums_ = std::vector<KernelSums>(2 * kSumsCache);
+    mutable std::vector<Decays> decays_ = std::vector<Decays>(256);
 
     void ensure_pow(int J) const {
         for (; pow_ok_ < J; ++pow_ok_) {
