@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "tribomc/cli/command.hpp"
+#include "tribomc/io/h5.hpp"
 #include "tribomc/io/h5_read.hpp"
 #include "tribomc/io/json.hpp"
 #include "tribomc/io/scene.hpp"
@@ -38,6 +39,18 @@ struct SolveArgs {
     std::string sample_text;       // --sample I as given
     long long sample = kNoSample;  // parsed: kNoSample when not given; any given value is checked
 };
+
+// --out: checked before the trajectory is solved (a long horizon must not be lost to a typo).
+void check_out_path(const std::string& out) {
+    namespace fs = std::filesystem;
+    if (out.empty()) return;
+    std::error_code ec;
+    if (fs::is_directory(out, ec)) throw ConfigError("--out", out, "a writable file path", "a directory");
+    const fs::path parent = fs::path(out).parent_path().empty() ? fs::path(".") : fs::path(out).parent_path();
+    const fs::file_status st = fs::status(parent, ec);
+    if (!fs::exists(st)) throw ConfigError("--out", out, "a writable file path", "folder " + parent.string() + " does not exist");
+    if (!fs::is_directory(st)) throw ConfigError("--out", out, "a writable file path", parent.string() + " is not a folder");
+}
 
 // --sample I: an integer that fits (a value CLI11 would saturate, like 99999999999999999999, is
 // named as given); read_stored_sample checks 0 <= I < N against the file.
@@ -158,7 +171,7 @@ void write_h5(const std::string& path, const io::Scene& sc, const solver::Sample
     namespace fs = std::filesystem;
     const std::string tmp = path + ".partial";
     const hid_t f = H5Fcreate(tmp.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
-    if (f < 0) throw ConfigError("--out", path, "a writable file path");
+    if (f < 0) throw ConfigError("--out", path, "a writable file path", io::error_stack_cause());
     auto vec = [&](hid_t g, const char* name, const std::vector<double>& v) {
         const hsize_t n = v.size();
         const hid_t sp = H5Screate_simple(1, &n, nullptr);
@@ -254,6 +267,7 @@ void run_solve(const SolveArgs& a) {
     solver::Problem pr;
     std::string origin = a.input;
     const bool replay = a.sample != kNoSample;
+    check_out_path(a.out);
     std::optional<model::Physical> phys;  // [physical]: the values this trajectory ran at (issue 7)
     if (replay) {
         io::require_hdf5_file(a.input, "an HDF5 result file of `tribomc run` (with --sample)");

@@ -1,7 +1,7 @@
 #!/usr/bin/python3
 """Bad input at the command line, whole-program (issue 6 item 1; docs/hardening.md).
 
-Every case (89) runs the built `tribomc` binary (`run` under `mpirun -q -n 2`) on a bad scene, a bad
+Every case (90) runs the built `tribomc` binary (`run` under `mpirun -q -n 2`) on a bad scene, a bad
 --set value, a bad option or a bad output path, and asserts what the issue asks of every one:
 
   * exit status 2;
@@ -143,9 +143,11 @@ CASES = [
     ("solve", "--times not a number", ["T", "solve", "bush.toml", "--times", "1,abc"], ["--times = abc", "finite times >= 0"]),
     ("solve", "--times negative", ["T", "solve", "bush.toml", "--times", "-1"], ["--times = -1", "finite times >= 0"]),
     ("solve", "--times after the horizon", ["T", "solve", "bush.toml", "--times", "5,1e9"], ["--times", "1e+09", "horizon"]),
-    ("solve", "--out in a missing folder", ["T", "solve", "bush.toml", "--out", "no-dir/t.h5"], ["--out = no-dir/t.h5"],
+    ("solve", "--out in a missing folder", ["T", "solve", "bush.toml", "--out", "no-dir/t.h5"],
+     ["--out = no-dir/t.h5", "does not exist"],
      {"absent": ["no-dir"]}),
-    ("solve", "--out under a plain file", ["T", "solve", "bush.toml", "--out", "a-file/t.h5"], ["--out = a-file/t.h5"],
+    ("solve", "--out under a plain file", ["T", "solve", "bush.toml", "--out", "a-file/t.h5"],
+     ["--out = a-file/t.h5", "not a folder"],
      {"same": ["a-file"]}),
     ("solve", "replay: --sample out of range", ["T", "solve", "result.h5", "--sample", "1000000"],
      ["--sample = 1000000", "0 <= I < 32"], {"same": ["result.h5"]}),
@@ -160,6 +162,8 @@ CASES = [
     ("solve", "replay: a truncated result file", ["T", "solve", "truncated.h5", "--sample", "0"],
      ["FILE = truncated.h5", "truncated"], {"same": ["truncated.h5"]}),
     ("solve", "binary input", ["T", "solve", "binary.toml"], ["binary.toml", "binary data"]),
+    ("solve", "--out is a directory", ["T", "solve", "bush.toml", "--out", "emptydir"], ["--out = emptydir", "a directory"],
+     {"same": ["emptydir"]}),
     ("solve", "a test-model scene (no trajectory)", ["T", "solve", "ishigami.toml"],
      ['model.kind = "ishigami"', "no trajectory", "--sample"]),
     # ---- run (2 ranks) ----------------------------------------------------------------------------
