@@ -408,6 +408,9 @@ def main():
     ap.add_argument("--rtol", type=float, default=1e-8)
     ap.add_argument("--method", default="Radau")
     ap.add_argument("--repeats", type=int, default=3, help="C++ runs for the median wall time")
+    ap.add_argument("--target", type=float, default=None,
+                    help="with --scan: pick the loosest setting whose p and theta errors are <= TARGET "
+                         "(e.g. 1e-6, the issue's accuracy) instead of <= the C++ default's errors")
     ap.add_argument("--scan-out", default=os.path.join(os.path.dirname(os.path.abspath(__file__)), "scipy_scan.csv"))
     a = ap.parse_args()
     scene, sets = a.scene, list(a.set)
@@ -435,6 +438,10 @@ def main():
     print(f"C++ default: err p {cpp_err[0]:.3e}, theta {cpp_err[1]:.3e}, wall {cpp_wall:.4f} s (median of "
           f"{len(walls)}), steps {d['work']['steps']}, rhs_evals {d['work']['rhs_evals']}")
     target = (max(cpp_err[0], 1e-12), max(cpp_err[1], 1e-12))
+    if a.target is not None:
+        if max(cpp_err) > a.target:
+            print(f"warning: the C++ default misses the target {a.target:g}")
+        target = (a.target, a.target)
 
     def one(N, rtol):
         t0 = time.perf_counter()
@@ -472,7 +479,8 @@ def main():
             return
         best = min(good, key=lambda r: r["wall_s"])
         N, rtol = best["points"], best["rtol"]
-        print(f"loosest setting reaching the C++ default's error: points {N}, rtol {rtol:g}")
+        print(f"loosest setting reaching {'the target' if a.target is not None else 'the C++ default'}'s error "
+              f"(p {target[0]:.2e}, theta {target[1]:.2e}): points {N}, rtol {rtol:g}")
     else:
         N, rtol = a.points, a.rtol
     # One run of both, back to back.
@@ -480,7 +488,8 @@ def main():
     c = run_cpp(a.tribomc, scene, sets)
     ratio = r["wall_s"] / c["work"]["wall_seconds"]
     print(f"scipy {a.method} points {N} rtol {rtol:g}: err p {r['err_p']:.3e}, theta {r['err_theta']:.3e}, "
-          f"events {r['err_events']:.3e}, wall {r['wall_s']:.3f} s, nfev {r['nfev']}, njev {r['njev']}, nlu {r['nlu']}")
+          f"events {r['err_events']:.3e}, wall {r['wall_s']:.3f} s, cpu {r['cpu_s']:.3f} s, nfev {r['nfev']}, "
+          f"njev {r['njev']}, nlu {r['nlu']}")
     print(f"C++ default in the same run: wall {c['work']['wall_seconds']:.4f} s")
     print(f"speed ratio scipy/C++ = {ratio:.0f}")
 

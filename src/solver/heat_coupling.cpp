@@ -24,9 +24,17 @@
 // prefix power sums (O(19·K) per call, however many they are), modes with λΔ ≥ 40 through the
 // algebraic asymptotics of φ summed with suffix sums of w/λ^m (O(K²)); only the modes in between
 // cost an exponential each (≈ 20 at the default 60 modes + memory tail).
+// The Δ-only parts (the φ-sums and e^{−λΔ} of the middle modes) are cached per Δ rounded to 36
+// bits (kernel_sums); the coupling asks the RK path for steps from a ladder 2^(k/8)
+// (step_ladder()), so the stage offsets c_i·h recur from step to step and ~3/4 of the calls find
+// their sums; what is left per call is the state's part (Σ w·a·e^{−λΔ}, a dot product) and the
+// probe system. The middle modes' exponentials and φ recurrences run mode-parallel (Eigen).
 // After accept_step the step's own (exact) flux polynomial serves outputs on the step (θ on the
 // grid, p_max, θ_max): there a_j(Δ) = e^{−λ_jΔ}·d_j + s_j(Δ) with the particular solution
-// s_j = Σ_m (−1)^m Q̂^{(m)}/λ_j^{m+1}, summed over the modes as one polynomial (StepCache).
+// s_j = Σ_m (−1)^m Q̂^{(m)}/λ_j^{m+1}, summed over the modes as one polynomial (StepCache); p and θ
+// come from one pass, and e^{−λΔ} at the output offsets is cached like the kernel sums (decays).
+// The flux polynomial of accept_step interpolates g·p with p the derivative of the dense output
+// of ∫p (no in-step heat evaluation per flux node).
 #include <Eigen/Core>
 #include <algorithm>
 #include <array>
