@@ -376,7 +376,7 @@ public:
                                                                  h, poly.c.data(), nodes_, work_.data());
         if (post_.jx < F_.n) {
             // a_j(h) = e^{−λh}·d_j + s_j(1), s_j(1) = Σ_m (−1)^m D_m·u^m / λ (u = 1/(λh)), mode-parallel;
-            // e^{−λh} only while λh < 60 (e^{−60} ≈ 9e-27: the transient is gone)
+            // e^{−λh} only while λh < kDead (e^{−40} ≈ 4e-18: below the last bit of a_j)
             const int j0 = post_.jx, n = F_.n - j0;
             const Eigen::Map<const Eigen::ArrayXd> lam(F_.lam.data() + j0, n), dv(post_.d.data() + j0, n);
             Eigen::Map<Eigen::ArrayXd> av(a_.data() + j0, n);
@@ -386,7 +386,7 @@ public:
             sv.setConstant(D[static_cast<std::size_t>(deg)]);
             for (int m = deg; m-- > 0;) sv = sv * (-u) + D[static_cast<std::size_t>(m)];
             av = sv / lam;
-            const int nl = std::max(0, std::min(F_.n, F_.first_at_least(60.0 / h)) - j0);
+            const int nl = std::max(0, std::min(F_.n, F_.first_at_least(kDead / h)) - j0);
             if (nl > 0) av.head(nl) += (-(lam.head(nl) * h)).exp() * dv.head(nl);
         }
         updates_ += F_.n;
