@@ -111,11 +111,9 @@ struct SetupError {
 };
 
 std::string read_text(const std::string& path) {
-    std::ifstream in(path, std::ios::binary);
-    if (!in) throw ConfigError("SCENE", path, "a readable scene file", "cannot open");
-    std::ostringstream ss;
-    ss << in.rdbuf();
-    return ss.str();
+    std::string text, why;
+    if (!io::read_scene_text(path, text, why)) throw ConfigError("SCENE", path, "a readable TOML scene file", why);
+    return text;
 }
 
 /// Evaluates one row: the scene's nominal problem with the row's inputs set, solved (or a test
@@ -595,60 +593,67 @@ RunReport run_ensemble(MPI_Comm comm, const RunOptions& o) {
             if (exists && o.resume) {
                 if (!io::is_hdf5(rep.out))
                     throw ConfigError("--out", rep.out, "a result file of tribomc run", "not an HDF5 file");
-                io::Handle f = io::open_file(rep.out, L.events);
-                if (!io::has_attr(f, "scene") || !io::has_attr(f, "seed") || !io::exists(f, "run/scalars"))
-                    throw ConfigError("--out", rep.out, "a result file of tribomc run", "no scene attribute");
-                const FileInfo info = read_file_info(f);
-                complete_before = info.complete ? 1 : 0;
-                if (info.meta.scene != meta.scene)
-                    throw ConfigError("--resume", rep.out, "a file made from the same scene and --set values",
-                                      "the file's scene attribute differs from this scene");
-                if (info.meta.seed != meta.seed)
-                    throw ConfigError("--resume", rep.out, "a file made with the same design.seed",
-                                      "seed " + std::to_string(info.meta.seed) + " in the file");
-                const Layout FL = read_layout(f);
-                if (!same_layout(FL, L))
-                    throw ConfigError("--resume", rep.out, "a file with this scene's inputs and outputs",
-                                      "different datasets");
-                if (L.events && FL.events_cap != L.events_cap)
-                    throw ConfigError("--events-cap", std::to_string(L.events_cap),
-                                      "the cap the file was started with, " + std::to_string(FL.events_cap),
-                                      "a resumed run must store events the same way");
-                io::Handle st = io::open_dataset(f, "samples/status");
-                if (L.events && info.complete && io::exists(f, "events/offsets")) {
-                    stage_events = 0;
-                    fs::remove_all(events_staging_dir(rep.out));  // left by a kill right after completion
-                }
-                if (stage_events) {
-                    // A row counts as done only with its event log staged: rows whose record is
-                    // torn or lost are reset to "not yet run" and computed again.
-                    const StagedIndex idx = scan_staging(events_staging_dir(rep.out), L.n);
-                    std::vector<std::int8_t> sb(static_cast<std::size_t>(std::min(kReadBlock, std::max<std::int64_t>(L.n, 1))));
-                    std::int64_t reset = 0;
+                // A file HDF5 cannot read (truncated, damaged) is bad input to --resume, like one
+                // from another scene: exit 2 with HDF5's cause, and the file is left as it is.
+                try {
+                    io::Handle f = io::open_file(rep.out, L.events);
+                    if (!io::has_attr(f, "scene") || !io::has_attr(f, "seed") || !io::exists(f, "run/scalars"))
+                        throw ConfigError("--out", rep.out, "a result file of tribomc run", "no scene attribute");
+                    const FileInfo info = read_file_info(f);
+                    complete_before = info.complete ? 1 : 0;
+                    if (info.meta.scene != meta.scene)
+                        throw ConfigError("--resume", rep.out, "a file made from the same scene and --set values",
+                                          "the file's scene attribute differs from this scene");
+                    if (info.meta.seed != meta.seed)
+                        throw ConfigError("--resume", rep.out, "a file made with the same design.seed",
+                                          "seed " + std::to_string(info.meta.seed) + " in the file");
+                    const Layout FL = read_layout(f);
+                    if (!same_layout(FL, L))
+                        throw ConfigError("--resume", rep.out, "a file with this scene's inputs and outputs",
+                                          "different datasets");
+                    if (L.events && FL.events_cap != L.events_cap)
+                        throw ConfigError("--events-cap", std::to_string(L.events_cap),
+                                          "the cap the file was started with, " + std::to_string(FL.events_cap),
+                                          "a resumed run must store events the same way");
+                    io::Handle st = io::open_dataset(f, "samples/status");
+                    if (L.events && info.complete && io::exists(f, "events/offsets")) {
+                        stage_events = 0;
+                        fs::remove_all(events_staging_dir(rep.out));  // left by a kill right after completion
+                    }
+                    if (stage_events) {
+                        // A row counts as done only with its event log staged: rows whose record is
+                        // torn or lost are reset to "not yet run" and computed again.
+                        const StagedIndex idx = scan_staging(events_staging_dir(rep.out), L.n);
+                        std::vector<std::int8_t> sb(static_cast<std::size_t>(std::min(kReadBlock, std::max<std::int64_t>(L.n, 1))));
+                        std::int64_t reset = 0;
+                        for (std::int64_t r = 0; r < L.n; r += kReadBlock) {
+                            const std::int64_t n = std::min(kReadBlock, L.n - r);
+                            io::read_rows(st, H5T_NATIVE_INT8, r, n, sb.data());
+                            const auto miss = missing_event_rows(idx, sb.data(), r, n);
+                            if (miss.empty()) continue;
+                            for (std::int64_t i : miss) sb[static_cast<std::size_t>(i - r)] = -1;
+                            io::write_rows(st, H5T_NATIVE_INT8, r, n, sb.data());
+                            reset += static_cast<std::int64_t>(miss.size());
+                        }
+                        if (reset > 0) {
+                            io::check(H5Fflush(f, H5F_SCOPE_GLOBAL), "H5Fflush");
+                            if (!o.quiet)
+                                std::fprintf(stderr, "tribomc run: %lld finished row%s without a staged event log (%lld torn bytes): computing %s again\n",
+                                             static_cast<long long>(reset), reset == 1 ? "" : "s",
+                                             static_cast<long long>(idx.torn_bytes), reset == 1 ? "it" : "them");
+                        }
+                    }
+                    std::vector<std::int8_t> buf(static_cast<std::size_t>(std::min(kReadBlock, std::max<std::int64_t>(L.n, 1))));
                     for (std::int64_t r = 0; r < L.n; r += kReadBlock) {
                         const std::int64_t n = std::min(kReadBlock, L.n - r);
-                        io::read_rows(st, H5T_NATIVE_INT8, r, n, sb.data());
-                        const auto miss = missing_event_rows(idx, sb.data(), r, n);
-                        if (miss.empty()) continue;
-                        for (std::int64_t i : miss) sb[static_cast<std::size_t>(i - r)] = -1;
-                        io::write_rows(st, H5T_NATIVE_INT8, r, n, sb.data());
-                        reset += static_cast<std::int64_t>(miss.size());
+                        io::read_rows(st, H5T_NATIVE_INT8, r, n, buf.data());
+                        todo.append(IntervalSet::pending(buf.data(), n, r));
                     }
-                    if (reset > 0) {
-                        io::check(H5Fflush(f, H5F_SCOPE_GLOBAL), "H5Fflush");
-                        if (!o.quiet)
-                            std::fprintf(stderr, "tribomc run: %lld finished row%s without a staged event log (%lld torn bytes): computing %s again\n",
-                                         static_cast<long long>(reset), reset == 1 ? "" : "s",
-                                         static_cast<long long>(idx.torn_bytes), reset == 1 ? "it" : "them");
-                    }
+                    resumed = L.n - todo.count();
+                } catch (const io::H5Error& e) {
+                    throw ConfigError("--resume", rep.out, "a readable result file of tribomc run",
+                                      std::string("cannot be read: ") + e.what());
                 }
-                std::vector<std::int8_t> buf(static_cast<std::size_t>(std::min(kReadBlock, std::max<std::int64_t>(L.n, 1))));
-                for (std::int64_t r = 0; r < L.n; r += kReadBlock) {
-                    const std::int64_t n = std::min(kReadBlock, L.n - r);
-                    io::read_rows(st, H5T_NATIVE_INT8, r, n, buf.data());
-                    todo.append(IntervalSet::pending(buf.data(), n, r));
-                }
-                resumed = L.n - todo.count();
             } else {
                 if (exists) fs::remove(rep.out);
                 // Staging files of an earlier file of this name belong to no file now.

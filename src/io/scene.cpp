@@ -235,6 +235,18 @@ void apply_effects(Scene& s) {
             on = implied;
             return;
         }
+        // In a [physical] scene the coefficient comes from eq. 15: heat and wear are switched off
+        // by leaving their physical keys out, not through [model] (where it may not be set).
+        const auto derived = derived_model_keys(s);
+        if (!on && implied && std::find(derived.begin(), derived.end(), param) != derived.end()) {
+            const bool heat = std::string(effect) == "heat";
+            throw ConfigError(std::string("effects.") + effect, "false",
+                              fmt::format("{} = true while [physical] gives {}; to switch {} off leave {} out of [physical] "
+                                          "(and out of [uncertain])",
+                                          effect, heat ? "the thermal keys" : "K_w", effect,
+                                          heat ? "eta, alpha1, lambda1, a1 and alpha_T" : "K_w"),
+                              fmt::format("contradicts {} = {} from [physical] (eq. 15)", param, format_number(value)));
+        }
         if (!on && implied)
             throw ConfigError(std::string("effects.") + effect, "false",
                               fmt::format("{} = true while model.{} != 0 or [uncertain.{}] exists; to switch {} off set "
@@ -640,19 +652,41 @@ Scene parse_scene(std::string_view text, const std::string& origin, const std::v
     return parse_table(root, origin);
 }
 
-Scene load_scene(const std::string& path, const std::vector<std::string>& sets) {
+bool read_scene_text(const std::string& path, std::string& text, std::string& why) {
+    constexpr std::size_t kMax = 16u << 20;  // as parse_toml's limit
     std::error_code ec;
-    if (std::filesystem::is_directory(path, ec))
-        throw ConfigError(path, "", "a readable TOML scene file", "is a directory");
+    if (std::filesystem::is_directory(path, ec)) {
+        why = "is a directory";
+        return false;
+    }
     std::ifstream in(path, std::ios::binary);
     if (!in) {
-        const int err = errno;
-        throw ConfigError(path, "", "a readable TOML scene file", std::string("cannot open: ") + std::strerror(err));
+        why = std::string("cannot open: ") + std::strerror(errno);
+        return false;
     }
-    std::ostringstream buf;
-    buf << in.rdbuf();
-    if (in.bad()) throw ConfigError(path, "", "a readable TOML scene file", "read error");
-    return parse_scene(buf.str(), path, sets);
+    // Read in blocks and stop past the limit: a device or a pipe that never ends (/dev/zero) or
+    // a multi-GB file is refused after 16 MiB, not read to the end.
+    text.clear();
+    std::vector<char> block(1 << 16);
+    while (in && text.size() <= kMax) {
+        in.read(block.data(), static_cast<std::streamsize>(block.size()));
+        text.append(block.data(), static_cast<std::size_t>(in.gcount()));
+    }
+    if (in.bad()) {
+        why = "read error";
+        return false;
+    }
+    if (text.size() > kMax) {
+        why = "more than 16 MiB: not a scene file (a scene is a few kB)";
+        return false;
+    }
+    return true;
+}
+
+Scene load_scene(const std::string& path, const std::vector<std::string>& sets) {
+    std::string text, why;
+    if (!read_scene_text(path, text, why)) throw ConfigError(path, "", "a readable TOML scene file", why);
+    return parse_scene(text, path, sets);
 }
 
 long long planned_runs(const Scene& s) {
@@ -744,7 +778,8 @@ void write_scene_json(JsonWriter& w, const Scene& s) {
             w.key(k);
             toml_to_json(w, *d.values.get(k));
         }
-        w.field("inputs", static_cast<long long>(s.uncertain.size()));
+        // "inputs" may already be the grid's swept inputs (a design key): the count is n_inputs.
+        w.field("n_inputs", static_cast<long long>(s.uncertain.size()));
         w.field("runs", planned_runs(s));
         w.key("target");
         if (const Section* t = find("design.target")) section_json(w, *t);

@@ -96,6 +96,7 @@ CASES = [
     ("check", "binary file", ["T", "check", "binary.toml"], ["binary.toml", "binary data"]),
     ("check", "missing scene file", ["T", "check", "no-such.toml"], ["no-such.toml", "cannot open"]),
     ("check", "a directory as the scene", ["T", "check", "emptydir"], ["emptydir", "is a directory"]),
+    ("check", "an endless device as the scene", ["T", "check", "/dev/zero"], ["/dev/zero", "more than 16 MiB"]),
     ("check", "unknown key, nearest suggested", ["T", "check", "unknown-key.toml"],
      ["solver.horizn = 50", "did you mean solver.horizon?"]),
     ("check", "unknown section, nearest suggested", ["T", "check", "unknown-section.toml"],
@@ -184,6 +185,12 @@ CASES = [
      ["--resume = result.h5"], {"same": ["result.h5"]}),
     ("run", "--resume of a file that is not HDF5", ["RUN", "ishigami.toml", "--out", "existing.h5", "--resume"],
      ["existing.h5", "not an HDF5 file"], {"same": ["existing.h5"]}),
+    ("run", "--resume of a truncated result file", ["RUN", "ishigami.toml", "--out", "truncated.h5", "--resume"],
+     ["--resume = truncated.h5", "truncated"], {"same": ["truncated.h5"]}),
+    ("run", "a directory as the scene", ["RUN", "emptydir", "--out", "r5.h5"], ["SCENE = emptydir", "is a directory"],
+     {"absent": ["r5.h5"]}),
+    ("run", "an endless device as the scene", ["RUN", "/dev/zero", "--out", "r6.h5"], ["SCENE = /dev/zero", "more than 16 MiB"],
+     {"absent": ["r6.h5"]}),
     ("run", "--resume and --force together", ["RUN", "ishigami.toml", "--out", "result.h5", "--resume", "--force"],
      ["--resume", "--force"], {"same": ["result.h5"]}),
     ("run", "--force onto a file that is not a result", ["RUN", "ishigami.toml", "--out", "existing.h5", "--force"],
@@ -283,7 +290,7 @@ def main():
     if groups & {"run", "solve"}:
         subprocess.run([mpirun, "-q", "-n", "2", tribomc, "run", "ishigami.toml", "--out", "result.h5", "--quiet"],
                        cwd=work, env=env, check=True)
-    if groups & {"summary", "solve"}:
+    if groups & {"summary", "solve", "run"}:
         subprocess.run([tribomc, "solve", "bush.toml", "--out", "trajectory.h5"], cwd=work, env=env, check=True,
                        stdout=subprocess.DEVNULL)
         # An HDF5 file cut short (a copy that stopped, a full disk): the signature is there, the rest is not.

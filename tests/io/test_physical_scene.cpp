@@ -83,6 +83,15 @@ TEST_CASE("A parameter from both [model] and [physical] is an error naming both 
                Contains("uncertain.omega1 = [uncertain.omega1]: model.omega1 is derived from [physical] (physical.Omega)"));
 }
 
+TEST_CASE("Switching heat or wear off in a [physical] scene says which physical keys to leave out", "[io][physical]") {
+    const std::string heat = "alpha1 = 12e-6\nlambda1 = 45.0\na1 = 1.2e-5\nalpha_T = 22500.0\neta = 0.5\n";
+    const std::string e = error_of(kMechanics + heat, {"effects.heat=false"});
+    CHECK_THAT(e, Contains("effects.heat = false: contradicts gamma1 = "));
+    CHECK_THAT(e, Contains("leave eta, alpha1, lambda1, a1 and alpha_T out of [physical]"));
+    CHECK_THAT(error_of(kMechanics + "K_w = 1e-16\n", {"effects.wear=false"}), Contains("leave K_w out of [physical]"));
+    CHECK(error_of(kMechanics, {"effects.heat=false"}).empty());  // no thermal keys: heat is off anyway
+}
+
 TEST_CASE("Physical values are checked with physical.KEY, value and range", "[io][physical]") {
     CHECK_THAT(error_of(kMechanics, {"physical.Omega=150.0"}),
                Contains("physical.Omega = 150: V0 = Omega*R1 = 3 m/s is above physical.V_min = 2.4 m/s"));

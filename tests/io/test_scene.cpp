@@ -372,7 +372,7 @@ TEST_CASE("The check JSON has params, effects, solver, design and uncertain", "[
     CHECK(j.find("\"uncertain\":[{\"name\":\"omega0_sq\",\"distribution\":\"truncnormal\",\"lower\":0,\"upper\":null,"
                  "\"mean\":0.02,\"std\":0.01},{\"name\":\"k\",") != std::string::npos);
     CHECK(j.find("\"design\":{\"kind\":\"sobol\",\"samples\":256,\"seed\":42,\"replicates\":1,") != std::string::npos);
-    CHECK(j.find("\"inputs\":3,\"runs\":256,\"target\":{\"output\":\"theta_max\",\"ci_halfwidth\":0.01,\"st_width\":0,"
+    CHECK(j.find("\"n_inputs\":3,\"runs\":256,\"target\":{\"output\":\"theta_max\",\"ci_halfwidth\":0.01,\"st_width\":0,"
                  "\"budget\":4096}") != std::string::npos);
     CHECK(j.find("\"regime\":{\"inputs\":[\"k\",\"gamma1\"],\"bins\":[8,8]}") != std::string::npos);
 }

@@ -70,6 +70,11 @@ struct Scene {
 /// Read, parse and validate the scene file at `path`, after applying `sets` ("KEY=VALUE" with a
 /// dotted KEY; VALUE is a TOML value, or else a bare string). Throws ConfigError.
 Scene load_scene(const std::string& path, const std::vector<std::string>& sets = {});
+
+/// The text of a scene file, read at most 16 MiB + 1 bytes (so /dev/zero or a huge file costs
+/// nothing). Returns false with `why` ("is a directory", "cannot open: …", "more than 16 MiB", …)
+/// when the path is not a readable scene-sized file.
+bool read_scene_text(const std::string& path, std::string& text, std::string& why);
 /// The same for scene text; `origin` labels messages about the text itself (parse errors).
 Scene parse_scene(std::string_view text, const std::string& origin, const std::vector<std::string>& sets = {});
 
