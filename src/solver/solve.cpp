@@ -149,6 +149,7 @@ private:
     // there) and ~10 attempts were rejected per event. The first accepted step of the previous
     // segment, when that segment's first attempt was rejected, is the next segment's first try.
     double h_evt_ = 0.0;
+    double h_acc_ = 0.0, err_acc_ = 0.0;
     std::vector<double> bps_;
 
     // closed-form workspace: critical points
@@ -856,6 +857,7 @@ Hit Driver::rk_advance(double tmax, bool events_on) {
     const double h_seg = h_;  // the step carried over from the last segment
     if (h_evt_ > 0.0) h_ = std::min(h_, h_evt_);
     bool first_try = true, first_rejected = false;
+    h_acc_ = 0.0;
     double t = t_;
     const double t_start = t_;
     bool rejected = false;
@@ -986,7 +988,23 @@ Hit Driver::rk_advance(double tmax, bool events_on) {
         t = last ? tend : t + h;
         std::swap(y_, y1_);
         std::swap(f0_, f1_);
-        if (!last) h_ = h * Dop853::factor(err, rejected);  // a step cut short at tend keeps the old h
+        if (!last) {  // a step cut short at tend keeps the old h
+            double g = Dop853::factor(err, rejected);
+            // With the heat coupling's fast modes (ladder > 0) the thermal pressure has a τ^{3/2}
+            // term after every flux jump, and the local error grows far slower than h^8 in the
+            // steps after an impact: the order-8 controller then grows the step by only ~1.6× per
+            // step at errors ≪ 1. Grow by the error's observed exponent q (from the last two
+            // accepted steps, 3 ≤ q < 8), at most 2× per step; a smooth solution (q ≥ 8) keeps
+            // Hairer's controller. (Fig. 3: 652 + 30 → 603 + 42 steps, errors 10× smaller.)
+            if (ladder > 0.0 && !rejected && h_acc_ > 0.0 && h > 1.1 * h_acc_ && err > 1e-300 && err_acc_ > 1e-300 &&
+                err < 1.0) {
+                const double q = std::clamp(std::log(err / err_acc_) / std::log(h / h_acc_), 3.0, 8.0);
+                if (q < 8.0) g = std::max(g, std::min(2.0, 0.9 * std::pow(err, -1.0 / q)));
+            }
+            h_acc_ = h;
+            err_acc_ = err;
+            h_ = h * g;
+        }
         rejected = false;
         if (t >= tmax) {
             commit(tmax, y_.data());
