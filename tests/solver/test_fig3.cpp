@@ -97,8 +97,11 @@ TEST_CASE("fig3: modal and PDE methods agree to 1e-6 in p and theta(1,.) at defa
         for (std::size_t i = 0; i < m.events.size(); ++i) CHECK(m.events[i].tau == Approx(p.events[i].tau).margin(1e-7));
         CHECK(m.work.modes == 60);
         CHECK(p.work.modes == 48);
-        // The speed target of issue 3: hundreds of steps, not thousands (was 4885 + 1024 rejected).
-        CHECK(m.work.steps < 1500);
+        // The speed target of issue 3: hundreds of steps, not thousands (was 4885 + 1024 rejected),
+        // and no cascade of rejected steps after each impact (was ~10 per impact: 213 for 19;
+        // now the first step after an event starts from the last event's accepted size).
+        CHECK(m.work.steps < 800);
+        CHECK(m.work.rejected_steps <= 3 * m.work.events);
     }
 }
 
