@@ -456,7 +456,7 @@ private:
         static constexpr double kMinDelta[kMaxProbes] = {0.0, 1e-5, 1e-3, 1e-2};
         int K = 0;
         while (K < K_ && delta >= kMinDelta[K]) ++K;
-        const int nb = K + 2;  // basis functions: 1 − σ, σ, σ^{k+1}(1 − σ)
+        // basis functions: 1 − σ, σ, σ^{k+1}(1 − σ), k < K
         const int deg = K + 1;
         // Monomial coefficients of the basis (row b, column power).
         std::array<std::array<double, kMaxProbes + 3>, kMaxProbes + 2> B{};
@@ -481,12 +481,13 @@ private:
             for (int i = 0; i < K; ++i) {
                 const double x = plam_[static_cast<std::size_t>(i)] * delta;
                 phi_small(x, deg + 1, ph);
-                double mb[kMaxProbes + 2];
-                for (int b = 0; b < nb; ++b) {
-                    double s = 0.0;
-                    for (int k = 0; k <= deg; ++k) s += B[static_cast<std::size_t>(b)][static_cast<std::size_t>(k)] * fact(k) * ph[k + 1];
-                    mb[b] = s;
-                }
+                // Moments of the basis 1 − σ, σ, σ^{k+1}(1 − σ) from M_k = k!·φ_{k+1} (B's rows have
+                // the two entries ±1: the same sums as Σ_k B[b][k]·M_k, without the zeros).
+                double Mk[kMaxProbes + 3], mb[kMaxProbes + 2];
+                for (int k = 0; k <= deg; ++k) Mk[k] = fact(k) * ph[k + 1];
+                mb[0] = Mk[0] - Mk[1];
+                mb[1] = Mk[1];
+                for (int k = 0; k < K; ++k) mb[2 + k] = Mk[k + 1] - Mk[k + 2];
                 const double y = z[ns_ + i], y0 = zp0_[static_cast<std::size_t>(i)];
                 const double m = (y - ph[0] * y0) / delta;  // (1/Δ)∫₀^Δ e^{−ρ(Δ−u)}Q du
                 for (int k = 0; k < K; ++k) A[static_cast<std::size_t>(i)][static_cast<std::size_t>(k)] = mb[2 + k];
@@ -579,7 +580,7 @@ private:
         std::array<double, kMaxProbes + 3> Bk{};
         std::vector<double> e;  // e^{−λ_jΔ}, j ∈ [j1, jdead)
     };
-    static constexpr int kSumsCache = 1024;
+    static constexpr int kSumsCache = 2048;
     static double canonical_delta(double d) {
         std::uint64_t b;
         std::memcpy(&b, &d, sizeof b);
@@ -591,7 +592,7 @@ private:
         const double delta = canonical_delta(delta_in);
         std::uint64_t b;
         std::memcpy(&b, &delta, sizeof b);
-        const auto slot = static_cast<std::size_t>(((b >> 16) * 0x9E3779B97F4A7C15ull) >> 54) * 2 + (theta ? 1 : 0);
+        const auto slot = static_cast<std::size_t>(((b >> 16) * 0x9E3779B97F4A7C15ull) >> 53) * 2 + (theta ? 1 : 0);
         KernelSums& S = sums_[slot];
         if (S.delta == delta && S.deg == deg && S.theta == theta) return S;
         S.delta = delta;
