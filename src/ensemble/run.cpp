@@ -351,13 +351,14 @@ std::int64_t finish_bytes_estimate(const std::string& out, const Layout& L, cons
     return b + objects * 4096 + (4 << 20);
 }
 
-/// Reserve `bytes` past the end of `out` before the final phase writes anything, so that a full
+/// Reserve `bytes` past the end of `path` (the copy of `out` being finished) before the final
+/// phase writes anything, so that a full
 /// disk (or a file-size limit) stops the run while the file is still exactly the rows phase's
 /// file — complete = 0, every row in place — which `--resume` finishes once space is free.
 /// HDF5 allocates at its end-of-address, below the reserved end of file, and truncates the file
 /// to what it used when it closes it. Throws with the file, the size and the cause.
-void reserve_for_finish(const std::string& out, std::int64_t bytes) {
-    const int fd = ::open(out.c_str(), O_WRONLY);
+void reserve_for_finish(const std::string& path, const std::string& out, std::int64_t bytes) {
+    const int fd = ::open(path.c_str(), O_WRONLY);
     if (fd < 0) throw std::runtime_error(fmt::format("cannot open {} to finish it: {}", out, std::strerror(errno)));
     struct stat st {};
     const off_t size = ::fstat(fd, &st) == 0 ? st.st_size : 0;
@@ -373,11 +374,14 @@ void reserve_for_finish(const std::string& out, std::int64_t bytes) {
     ::close(fd);
 }
 
+/// The copy of OUT that the final phase completes and then renames over OUT.
+std::string finishing_path(const std::string& out) { return out + ".finishing"; }
+
 /// Rank 0, serial, after every rank closed the parallel file: reasons, /summary, attributes.
-void finish_file(const std::string& out, const Layout& L, const Accumulators& acc,
+void finish_file(const std::string& path, const std::string& out, const Layout& L, const Accumulators& acc,
                  const std::vector<SummaryEntry>& post, bool test_model, double level, int n_ranks,
                  double wall_this_run, bool stage_events, RunReport& rep, const io::Scene& scene) {
-    io::Handle f = io::open_file(out, true);
+    io::Handle f = io::open_file(path, true);
     // /events from the staging files (a complete file resumed keeps the /events it has).
     if (stage_events) {
         const double t0 = MPI_Wtime();
@@ -412,6 +416,11 @@ void finish_file(const std::string& out, const Layout& L, const Accumulators& ac
             }
             io::write_rows(reason, vt, r, n, ptr.data());
         }
+    }
+    // Test hook (TRIBOMC_TEST_PAUSE_FINISH=SECONDS): pause in the middle of the final phase, with
+    // the copy half finished, so that a test can kill the run there (tests/ensemble/kill_phases.sh).
+    if (const char* pause = std::getenv("TRIBOMC_TEST_PAUSE_FINISH")) {
+        std::this_thread::sleep_for(std::chrono::duration<double>(std::atof(pause)));
     }
     io::unlink(f, "summary");
     std::vector<SummaryEntry> e;
@@ -656,8 +665,10 @@ RunReport run_ensemble(MPI_Comm comm, const RunOptions& o) {
                 }
             } else {
                 if (exists) fs::remove(rep.out);
-                // Staging files of an earlier file of this name belong to no file now.
+                // Staging files (and a half-finished copy) of an earlier file of this name belong
+                // to no file now.
                 fs::remove_all(events_staging_dir(rep.out));
+                fs::remove(finishing_path(rep.out));
                 create_result_file(rep.out, L, meta);
                 todo = IntervalSet::range(L.n);
             }
@@ -898,9 +909,29 @@ RunReport run_ensemble(MPI_Comm comm, const RunOptions& o) {
                 const auto conv = monitor->entries();
                 post.insert(post.end(), conv.begin(), conv.end());
             }
-            reserve_for_finish(rep.out, finish_bytes_estimate(rep.out, L, post, stage_events != 0));
-            finish_file(rep.out, L, acc, post, test_model, po.level, size, MPI_Wtime() - t_start, stage_events != 0, rep,
-                        scene);
+            // The final phase rewrites HDF5 metadata (vlen reasons, /events, /summary), which a
+            // SIGKILL or a full disk halfway through would leave inconsistent. So it works on a
+            // copy, OUT.finishing, reserved with its size, and renames it over OUT only when the
+            // copy is complete: until then OUT is the rows phase's file (complete = 0, every row
+            // in place), which --resume finishes. Costs one copy of the file and its disk space.
+            namespace fs = std::filesystem;
+            const std::string work = finishing_path(rep.out);
+            std::error_code ec;
+            fs::remove(work, ec);
+            try {
+                if (!fs::copy_file(rep.out, work, fs::copy_options::overwrite_existing, ec))
+                    throw std::runtime_error(fmt::format(
+                        "not enough space to finish {}: copying it for the final phase failed ({}); every row is in the "
+                        "file (complete = 0): free space and run again with --resume",
+                        rep.out, ec.message()));
+                reserve_for_finish(work, rep.out, finish_bytes_estimate(rep.out, L, post, stage_events != 0));
+                finish_file(work, rep.out, L, acc, post, test_model, po.level, size, MPI_Wtime() - t_start,
+                            stage_events != 0, rep, scene);
+                fs::rename(work, rep.out);
+            } catch (...) {
+                fs::remove(work, ec);
+                throw;
+            }
             // The file is complete: its staging files are no longer needed.
             if (L.events) std::filesystem::remove_all(events_staging_dir(rep.out));
         } catch (const std::exception& e) {

@@ -35,6 +35,11 @@ add_test(NAME "ensemble: identical /events on 1, 2 and 3 ranks (outputs.events o
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/repro.sh $<TARGET_FILE:tribomc>
                  ${CMAKE_CURRENT_SOURCE_DIR}/scenes/repro.toml ${CMAKE_CURRENT_BINARY_DIR}/repro_events
                  --set outputs.events=true --events-cap 25)
+add_test(NAME "ensemble: a 2-rank run killed with SIGKILL early and in the final phase resumes to a bit-identical file"
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/kill_phases.sh $<TARGET_FILE:tribomc>
+                 ${CMAKE_CURRENT_SOURCE_DIR}/scenes/kill.toml ${CMAKE_CURRENT_BINARY_DIR}/kill_phases)
+set_tests_properties("ensemble: a 2-rank run killed with SIGKILL early and in the final phase resumes to a bit-identical file"
+                     PROPERTIES ENVIRONMENT "${TRIBOMC_TEST_ENV}" TIMEOUT 300 LABELS mpi)
 add_test(NAME "ensemble: a run with events killed with SIGKILL, its staging cut, resumes to a bit-identical file"
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/kill_resume.sh $<TARGET_FILE:tribomc>
                  ${CMAKE_CURRENT_SOURCE_DIR}/scenes/kill.toml ${CMAKE_CURRENT_BINARY_DIR}/kill_events 0.3

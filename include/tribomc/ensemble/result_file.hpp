@@ -10,9 +10,10 @@
 //     so no metadata is dirty and a SIGKILL leaves a readable file whose finished rows are intact.
 //     Each chunk's rows reach the operating system with pwrite when the chunk ends (this survives a
 //     killed process; H5Fflush/MPI_File_sync are collective and so cannot be called per chunk).
-//  3. finish (rank 0 alone, serial, after every rank closed the parallel file): /samples/reason as
-//     variable-length strings, /events (from the ranks' staging files, events.hpp), /summary, root
-//     attributes complete, n_ranks, wall_seconds.
+//  3. finish (rank 0 alone, serial, after every rank closed the parallel file), on a copy
+//     OUT.finishing renamed over OUT at the end (run.cpp): /samples/reason as variable-length
+//     strings, /events (from the ranks' staging files, events.hpp), /summary, root attributes
+//     complete, n_ranks, wall_seconds.
 //
 // Why reasons go through a staging dataset: HDF5 1.10 refuses to write variable-length data through
 // an MPI-IO file driver ("Parallel IO does not support writing VL datatypes yet"), collective or not.
