@@ -7,4 +7,3 @@ bash scripts/install-deps.sh
 bash scripts/build.sh
 mkdir -p out
 bash jobs/local.sh ensembles/default.toml out/default.h5 --force
-build/tribomc summary out/default.h5
