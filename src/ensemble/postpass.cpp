@@ -17,29 +17,48 @@ namespace tribomc::ensemble {
 namespace {
 constexpr std::int64_t kRowBlock = 1 << 16;  // rows per read of a 1-D column
 
-std::vector<std::int8_t> read_status(hid_t f, std::int64_t n) {
-    io::Handle ds = io::open_dataset(f, "samples/status");
+}  // namespace
+
+std::vector<std::int8_t> read_int8_column(hid_t f, const std::string& path, std::int64_t n) {
+    io::Handle ds = io::open_dataset(f, path);
     std::vector<std::int8_t> s(static_cast<std::size_t>(n));
     for (std::int64_t r = 0; r < n; r += kRowBlock)
         io::read_rows(ds, H5T_NATIVE_INT8, r, std::min(kRowBlock, n - r), s.data() + r);
     return s;
 }
 
-SummaryEntry entry(std::string path, std::vector<double> d, std::vector<hsize_t> shape = {}) {
+std::vector<double> read_double_column(hid_t f, const std::string& path, std::int64_t n) {
+    io::Handle ds = io::open_dataset(f, path);
+    std::vector<double> s(static_cast<std::size_t>(n));
+    for (std::int64_t r = 0; r < n; r += kRowBlock)
+        io::read_rows(ds, H5T_NATIVE_DOUBLE, r, std::min(kRowBlock, n - r), s.data() + r);
+    return s;
+}
+
+SummaryEntry SummaryEntry::doubles(std::string path, std::vector<double> d, std::vector<hsize_t> shape) {
     SummaryEntry e;
     e.path = std::move(path);
     e.d = std::move(d);
     e.shape = std::move(shape);
     return e;
 }
-SummaryEntry ientry(std::string path, std::vector<std::int64_t> i) {
+
+SummaryEntry SummaryEntry::ints(std::string path, std::vector<std::int64_t> i, std::vector<hsize_t> shape) {
     SummaryEntry e;
     e.path = std::move(path);
     e.i = std::move(i);
+    e.shape = std::move(shape);
     e.is_int = true;
     return e;
 }
-}  // namespace
+
+SummaryEntry SummaryEntry::strings(std::string path, std::vector<std::string> s) {
+    SummaryEntry e;
+    e.path = std::move(path);
+    e.s = std::move(s);
+    e.is_string = true;
+    return e;
+}
 
 bool SummaryEntry::finite() const {
     if (is_int || is_string) return true;
@@ -53,7 +72,7 @@ std::vector<SummaryEntry> postpass(hid_t f, const Layout& L, const std::vector<i
     const std::vector<double> levels =
         o.quantile_levels.empty() ? uq::default_quantile_levels() : o.quantile_levels;
     const std::int64_t N = L.n;
-    std::vector<std::int8_t> status = read_status(f, N);
+    std::vector<std::int8_t> status = read_int8_column(f, "samples/status", N);
     if (o.counts)  // rows that are not draws of the input distribution are left out like failed ones
         for (std::int64_t i = 0; i < N; ++i)
             if (!o.counts(i)) status[static_cast<std::size_t>(i)] = 2;
@@ -75,11 +94,11 @@ std::vector<SummaryEntry> postpass(hid_t f, const Layout& L, const std::vector<i
         // Quantiles and histograms exist only with data (an empty column has none: left out, and
         // n_valid = 0 says why).
         if (!sorted.empty()) {
-            out.push_back(entry(base + "quantile_levels", levels));
-            out.push_back(entry(base + "quantiles", uq::quantiles_sorted(sorted, levels)));
+            out.push_back(SummaryEntry::doubles(base + "quantile_levels", levels));
+            out.push_back(SummaryEntry::doubles(base + "quantiles", uq::quantiles_sorted(sorted, levels)));
             const uq::Histogram h = uq::histogram(sorted);
-            out.push_back(entry(base + "histogram_edges", h.edges));
-            out.push_back(ientry(base + "histogram_counts", h.counts));
+            out.push_back(SummaryEntry::doubles(base + "histogram_edges", h.edges));
+            out.push_back(SummaryEntry::ints(base + "histogram_counts", h.counts));
         }
         const auto it = o.exceed.find(name);
         if (it != o.exceed.end()) {
@@ -87,10 +106,10 @@ std::vector<SummaryEntry> postpass(hid_t f, const Layout& L, const std::vector<i
                 if (sorted.empty()) break;
                 const uq::Exceedance x = uq::exceedance(sorted, t, o.level);
                 const std::string eb = base + "exceed/" + format_number(t) + "/";
-                out.push_back(entry(eb + "probability", {x.probability}, {0}));
-                out.push_back(entry(eb + "ci", {x.ci.lo, x.ci.hi}));
-                out.push_back(ientry(eb + "n", {x.n}));
-                out.push_back(ientry(eb + "exceed", {x.exceed}));
+                out.push_back(SummaryEntry::doubles(eb + "probability", {x.probability}, {0}));
+                out.push_back(SummaryEntry::doubles(eb + "ci", {x.ci.lo, x.ci.hi}));
+                out.push_back(SummaryEntry::ints(eb + "n", {x.n}));
+                out.push_back(SummaryEntry::ints(eb + "exceed", {x.exceed}));
             }
         }
     }
@@ -121,10 +140,10 @@ std::vector<SummaryEntry> postpass(hid_t f, const Layout& L, const std::vector<i
             }
         }
         const std::string base = "summary/series/" + name + "/";
-        out.push_back(entry(base + "mean", mean));
-        out.push_back(entry(base + "std", sd));
-        out.push_back(entry(base + "quantile_levels", levels));
-        out.push_back(entry(base + "quantiles", q, {levels.size(), static_cast<hsize_t>(T)}));
+        out.push_back(SummaryEntry::doubles(base + "mean", mean));
+        out.push_back(SummaryEntry::doubles(base + "std", sd));
+        out.push_back(SummaryEntry::doubles(base + "quantile_levels", levels));
+        out.push_back(SummaryEntry::doubles(base + "quantiles", q, {levels.size(), static_cast<hsize_t>(T)}));
     }
 
     // Sensitivity, regime map, bifurcation: the items go with the scalar columns.

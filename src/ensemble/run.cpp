@@ -302,11 +302,8 @@ TargetMeasure measure_target_width(const ParallelFile& pf, const Layout& L, cons
         if (column >= 0) pf.read_scalar(column, r, m, y.data() + r);
     }
     TargetMeasure out;
-    for (std::size_t i = 0; i < n; ++i) {
-        if (status[i] == 1) ++out.failed;
-        if (is_class) y[i] = status[i] == 0 ? (orbit[i] == static_cast<std::int8_t>(cls) ? 1.0 : 0.0) : NAN;
-        else if (status[i] != 0) y[i] = NAN;
-    }
+    out.failed = std::count(status.begin(), status.end(), std::int8_t{1});
+    y = output_values(t.output, status, orbit, std::move(y));
     if (t.st_width > 0) {
         uq::SobolOptions so;
         so.bootstrap = scene.sensitivity.bootstrap;
@@ -424,29 +421,11 @@ void finish_file(const std::string& path, const std::string& out, const Layout& 
     }
     io::unlink(f, "summary");
     std::vector<SummaryEntry> e;
-    auto scalar = [&](const std::string& p, double v) {
-        SummaryEntry s;
-        s.path = p;
-        s.shape = {0};
-        s.d = {v};
-        e.push_back(std::move(s));
-    };
-    // Members by name, not aggregate braces: SummaryEntry grows fields (strings) over time.
+    auto scalar = [&](const std::string& p, double v) { e.push_back(SummaryEntry::doubles(p, {v}, {0})); };
     auto vec = [&](const std::string& p, std::vector<double> d, std::vector<hsize_t> shape = {}) {
-        SummaryEntry s;
-        s.path = p;
-        s.shape = std::move(shape);
-        s.d = std::move(d);
-        e.push_back(std::move(s));
+        e.push_back(SummaryEntry::doubles(p, std::move(d), std::move(shape)));
     };
-    auto iscalar = [&](const std::string& p, std::int64_t v) {
-        SummaryEntry s;
-        s.path = p;
-        s.shape = {0};
-        s.i = {v};
-        s.is_int = true;
-        e.push_back(std::move(s));
-    };
+    auto iscalar = [&](const std::string& p, std::int64_t v) { e.push_back(SummaryEntry::ints(p, {v}, {0})); };
     for (std::size_t c = 0; c < L.scalars.size(); ++c) {
         const uq::Moments& m = acc.all[c];
         const std::string base = "summary/" + L.scalars[c] + "/";
@@ -467,11 +446,7 @@ void finish_file(const std::string& path, const std::string& out, const Layout& 
             pci.push_back(ci.hi);
         }
         io::write_strings(f, "summary/orbit/classes", names);
-        SummaryEntry counts;
-        counts.path = "summary/orbit/counts";
-        counts.i = acc.classes.counts;
-        counts.is_int = true;
-        e.push_back(std::move(counts));
+        e.push_back(SummaryEntry::ints("summary/orbit/counts", acc.classes.counts));
         vec("summary/orbit/probability", prob);
         vec("summary/orbit/probability_ci", pci, {static_cast<hsize_t>(kClasses), 2});
         for (int k = 0; k < kClasses; ++k) {

@@ -19,29 +19,6 @@ namespace {
 
 constexpr std::int64_t kRowBlock = 1 << 16;
 
-SummaryEntry dentry(std::string path, std::vector<double> d, std::vector<hsize_t> shape = {}) {
-    SummaryEntry e;
-    e.path = std::move(path);
-    e.d = std::move(d);
-    e.shape = std::move(shape);
-    return e;
-}
-SummaryEntry ientry(std::string path, std::vector<std::int64_t> i, std::vector<hsize_t> shape = {}) {
-    SummaryEntry e;
-    e.path = std::move(path);
-    e.i = std::move(i);
-    e.shape = std::move(shape);
-    e.is_int = true;
-    return e;
-}
-SummaryEntry sentry(std::string path, std::vector<std::string> s) {
-    SummaryEntry e;
-    e.path = std::move(path);
-    e.s = std::move(s);
-    e.is_string = true;
-    return e;
-}
-
 bool all_finite(const std::vector<double>& v) {
     return std::all_of(v.begin(), v.end(), [](double x) { return std::isfinite(x); });
 }
@@ -67,25 +44,11 @@ struct Out {
             undefined.push_back(name + ": " + why);
             return false;
         }
-        e.push_back(dentry(base + name, std::move(v), std::move(shape)));
+        e.push_back(SummaryEntry::doubles(base + name, std::move(v), std::move(shape)));
         return true;
     }
 };
 
-std::vector<std::int8_t> read_int8_column(hid_t f, const std::string& path, std::int64_t n) {
-    io::Handle ds = io::open_dataset(f, path);
-    std::vector<std::int8_t> s(static_cast<std::size_t>(n));
-    for (std::int64_t r = 0; r < n; r += kRowBlock)
-        io::read_rows(ds, H5T_NATIVE_INT8, r, std::min(kRowBlock, n - r), s.data() + r);
-    return s;
-}
-std::vector<double> read_double_column(hid_t f, const std::string& path, std::int64_t n) {
-    io::Handle ds = io::open_dataset(f, path);
-    std::vector<double> s(static_cast<std::size_t>(n));
-    for (std::int64_t r = 0; r < n; r += kRowBlock)
-        io::read_rows(ds, H5T_NATIVE_DOUBLE, r, std::min(kRowBlock, n - r), s.data() + r);
-    return s;
-}
 std::vector<double> read_inputs(hid_t f, const Layout& L) {
     std::vector<double> x(static_cast<std::size_t>(L.n * L.d()));
     if (x.empty()) return x;
@@ -100,20 +63,10 @@ constexpr int kFailed = static_cast<int>(solver::OrbitClass::failed);
 /// The output column of an item: a scalar (NaN where status ≠ 0) or a class indicator.
 std::vector<double> output_column(hid_t f, const Layout& L, const std::string& output,
                                   const std::vector<std::int8_t>& status, const std::vector<std::int8_t>* orbit) {
-    std::vector<double> y;
-    if (output.rfind("orbit:", 0) == 0) {
-        solver::OrbitClass cls{};
-        if (!solver::parse_orbit_class(output.substr(6), cls) || !orbit)
-            throw std::invalid_argument("analysis_pass: unknown output " + output);
-        y.resize(static_cast<std::size_t>(L.n));
-        for (std::size_t i = 0; i < y.size(); ++i)
-            y[i] = status[i] != 0 ? NAN : ((*orbit)[i] == static_cast<int>(cls) ? 1.0 : 0.0);
-    } else {
-        y = read_double_column(f, "samples/" + output, L.n);
-        for (std::size_t i = 0; i < y.size(); ++i)
-            if (status[i] != 0) y[i] = NAN;
-    }
-    return y;
+    const bool is_class = output.rfind("orbit:", 0) == 0;
+    if (is_class && !orbit) throw std::invalid_argument("analysis_pass: unknown output " + output);
+    return output_values(output, status, is_class ? std::span<const std::int8_t>(*orbit) : std::span<const std::int8_t>(),
+                         is_class ? std::vector<double>() : read_double_column(f, "samples/" + output, L.n));
 }
 
 /// Rows that enter rank correlations and maps: draws of the input distribution (mc, lhs, sobol,
@@ -128,6 +81,22 @@ std::vector<char> correlation_rows(const uq::Design& design) {
 
 }  // namespace
 
+std::vector<double> output_values(const std::string& output, std::span<const std::int8_t> status,
+                                  std::span<const std::int8_t> orbit, std::vector<double> column) {
+    if (output.rfind("orbit:", 0) == 0) {
+        solver::OrbitClass cls{};
+        if (!solver::parse_orbit_class(output.substr(6), cls) || orbit.size() < status.size())
+            throw std::invalid_argument("analysis_pass: unknown output " + output);
+        column.resize(status.size());
+        for (std::size_t i = 0; i < column.size(); ++i)
+            column[i] = status[i] != 0 ? NAN : (orbit[i] == static_cast<int>(cls) ? 1.0 : 0.0);
+    } else {
+        for (std::size_t i = 0; i < column.size(); ++i)
+            if (status[i] != 0) column[i] = NAN;
+    }
+    return column;
+}
+
 std::vector<SummaryEntry> sensitivity_entries(const std::string& output, const std::vector<std::string>& names,
                                               const uq::Design& design, const uq::SensitivitySpec& spec,
                                               std::span<const double> X, std::span<const double> y) {
@@ -138,7 +107,7 @@ std::vector<SummaryEntry> sensitivity_entries(const std::string& output, const s
         throw std::invalid_argument("sensitivity_entries: inputs, output and design sizes disagree");
     Out o;
     o.base = "sensitivity/" + output + "/";
-    o.e.push_back(sentry(o.base + "names", names));
+    o.e.push_back(SummaryEntry::strings(o.base + "names", names));
     std::vector<double> st, mu_star, prcc_r;
 
     // Sobol indices (saltelli designs): bootstrap of one design, or replicates' t-intervals (RQMC).
@@ -165,11 +134,11 @@ std::vector<SummaryEntry> sensitivity_entries(const std::string& output, const s
         const bool have_ci = o.put("S1_ci", interval_pairs(s.S1_ci), why_ci, {dd, 2});
         o.put("ST_ci", interval_pairs(s.ST_ci), why_ci, {dd, 2});
         if (have_ci)
-            o.e.push_back(ientry(o.base + "negative_significant",
+            o.e.push_back(SummaryEntry::ints(o.base + "negative_significant",
                                  std::vector<std::int64_t>(s.negative_significant.begin(), s.negative_significant.end())));
-        o.e.push_back(ientry(o.base + "sobol_n_used", {s.n_used}, {0}));
-        o.e.push_back(ientry(o.base + "sobol_n_dropped", {s.n_dropped}, {0}));
-        o.e.push_back(ientry(o.base + "sobol_bootstrap", {s.bootstrap}, {0}));
+        o.e.push_back(SummaryEntry::ints(o.base + "sobol_n_used", {s.n_used}, {0}));
+        o.e.push_back(SummaryEntry::ints(o.base + "sobol_n_dropped", {s.n_dropped}, {0}));
+        o.e.push_back(SummaryEntry::ints(o.base + "sobol_bootstrap", {s.bootstrap}, {0}));
     }
 
     // Morris elementary effects.
@@ -188,7 +157,7 @@ std::vector<SummaryEntry> sensitivity_entries(const std::string& output, const s
         mu_star = m.mu_star;
         o.put("mu", m.mu, why);
         o.put("sigma", m.sigma, why);
-        o.e.push_back(ientry(o.base + "morris_n", m.n));
+        o.e.push_back(SummaryEntry::ints(o.base + "morris_n", m.n));
     }
 
     // Rank correlations over the rows that are draws of the input distribution.
@@ -201,39 +170,39 @@ std::vector<SummaryEntry> sensitivity_entries(const std::string& output, const s
             Xs.insert(Xs.end(), X.begin() + static_cast<long>(i) * d, X.begin() + static_cast<long>(i + 1) * d);
         }
         const uq::MatrixView M{Xs, static_cast<std::size_t>(d)};
+        // Coefficients and their CIs (d × 2) of one method's columns.
+        auto split = [](const auto& cols, std::vector<double>& r, std::vector<double>& ci) {
+            r.clear();
+            ci.clear();
+            for (const auto& c : cols) {
+                r.push_back(c.r);
+                ci.push_back(c.ci.lo);
+                ci.push_back(c.ci.hi);
+            }
+        };
         const auto sp = uq::spearman_columns(M, ys, spec.level);
         std::vector<double> r, ci;
-        for (const auto& c : sp) {
-            r.push_back(c.r);
-            ci.push_back(c.ci.lo);
-            ci.push_back(c.ci.hi);
-        }
+        split(sp, r, ci);
         const std::string why = "a constant output or input over the rows, or too few rows";
         o.put("spearman", r, why);
         o.put("spearman_ci", ci, why, {static_cast<hsize_t>(d), 2});
         const auto pr = uq::prcc(M, ys, spec.level);
-        r.clear();
-        ci.clear();
-        for (const auto& c : pr) {
-            r.push_back(c.r);
-            ci.push_back(c.ci.lo);
-            ci.push_back(c.ci.hi);
-        }
+        split(pr, r, ci);
         const std::string whyp = "an input or the output explained exactly by the other inputs, or too few rows (n <= d + 1)";
         o.put("prcc", r, whyp);
         prcc_r = r;
         o.put("prcc_ci", ci, whyp, {static_cast<hsize_t>(d), 2});
-        if (!ys.empty()) o.e.push_back(ientry(o.base + "correlation_n", {pr.empty() ? 0 : pr.front().n}, {0}));
+        if (!ys.empty()) o.e.push_back(SummaryEntry::ints(o.base + "correlation_n", {pr.empty() ? 0 : pr.front().n}, {0}));
     }
 
     const uq::Ranking rk = uq::rank_inputs(st, mu_star, prcc_r);
     if (rk.method != uq::RankingMethod::None) {
-        o.e.push_back(ientry(o.base + "ranking", std::vector<std::int64_t>(rk.order.begin(), rk.order.end())));
-        o.e.push_back(sentry(o.base + "ranking_method", {uq::to_string(rk.method)}));
+        o.e.push_back(SummaryEntry::ints(o.base + "ranking", std::vector<std::int64_t>(rk.order.begin(), rk.order.end())));
+        o.e.push_back(SummaryEntry::strings(o.base + "ranking_method", {uq::to_string(rk.method)}));
     } else {
         o.undefined.push_back("ranking: no ST, mu_star or PRCC defined");
     }
-    if (!o.undefined.empty()) o.e.push_back(sentry(o.base + "undefined", o.undefined));
+    if (!o.undefined.empty()) o.e.push_back(SummaryEntry::strings(o.base + "undefined", o.undefined));
     return std::move(o.e);
 }
 
@@ -312,14 +281,14 @@ std::vector<SummaryEntry> regime_entries(const Layout& L, const io::Scene& scene
         if (!std::isfinite(p)) p = 0.0;  // an empty cell: most_likely −1, total 0 (documented)
     const hsize_t nx = static_cast<hsize_t>(m.nx), ny = static_cast<hsize_t>(m.ny);
     std::vector<SummaryEntry> e;
-    e.push_back(sentry("regime/inputs", {rs.inputs[0], rs.inputs[1]}));
-    e.push_back(sentry("regime/classes", names));
-    e.push_back(dentry("regime/edges_" + rs.inputs[0], m.edges_x));
-    e.push_back(dentry("regime/edges_" + rs.inputs[1], m.edges_y));
-    e.push_back(ientry("regime/most_likely", std::vector<std::int64_t>(m.most_likely.begin(), m.most_likely.end()), {nx, ny}));
-    e.push_back(dentry("regime/probability", prob, {nx, ny}));
-    e.push_back(ientry("regime/counts", m.counts, {nx, ny, static_cast<hsize_t>(m.n_classes)}));
-    e.push_back(ientry("regime/total", m.total, {nx, ny}));
+    e.push_back(SummaryEntry::strings("regime/inputs", {rs.inputs[0], rs.inputs[1]}));
+    e.push_back(SummaryEntry::strings("regime/classes", names));
+    e.push_back(SummaryEntry::doubles("regime/edges_" + rs.inputs[0], m.edges_x));
+    e.push_back(SummaryEntry::doubles("regime/edges_" + rs.inputs[1], m.edges_y));
+    e.push_back(SummaryEntry::ints("regime/most_likely", std::vector<std::int64_t>(m.most_likely.begin(), m.most_likely.end()), {nx, ny}));
+    e.push_back(SummaryEntry::doubles("regime/probability", prob, {nx, ny}));
+    e.push_back(SummaryEntry::ints("regime/counts", m.counts, {nx, ny, static_cast<hsize_t>(m.n_classes)}));
+    e.push_back(SummaryEntry::ints("regime/total", m.total, {nx, ny}));
     return e;
 }
 
@@ -381,13 +350,13 @@ std::vector<SummaryEntry> analysis_pass(hid_t f, const Layout& L, const io::Scen
             out.insert(out.end(), std::make_move_iterator(e.begin()), std::make_move_iterator(e.end()));
         } else {
             const Bifurcation b = bifurcation(f, Lr, scene, design, X, status, orbit);
-            out.push_back(sentry("bifurcation/input", {b.input}));
-            out.push_back(sentry("bifurcation/source", {b.source}));
-            out.push_back(dentry("bifurcation/" + b.input, b.values));
-            out.push_back(ientry("bifurcation/orbit", b.orbit));
-            out.push_back(ientry("bifurcation/offsets", b.offsets));
-            out.push_back(dentry("bifurcation/v_impact", b.v_impact));
-            out.push_back(ientry("bifurcation/truncated", {b.truncated}, {0}));
+            out.push_back(SummaryEntry::strings("bifurcation/input", {b.input}));
+            out.push_back(SummaryEntry::strings("bifurcation/source", {b.source}));
+            out.push_back(SummaryEntry::doubles("bifurcation/" + b.input, b.values));
+            out.push_back(SummaryEntry::ints("bifurcation/orbit", b.orbit));
+            out.push_back(SummaryEntry::ints("bifurcation/offsets", b.offsets));
+            out.push_back(SummaryEntry::doubles("bifurcation/v_impact", b.v_impact));
+            out.push_back(SummaryEntry::ints("bifurcation/truncated", {b.truncated}, {0}));
         }
     }
     return out;

@@ -74,35 +74,16 @@ bool TargetMonitor::record(std::int64_t n, double width, double wall_seconds) {
 }
 
 std::vector<SummaryEntry> TargetMonitor::entries() const {
-    std::vector<SummaryEntry> e;
-    auto vec = [&](const std::string& p, std::vector<double> v) {
-        SummaryEntry x;
-        x.path = "convergence/" + p;
-        x.d = std::move(v);
-        e.push_back(std::move(x));
-    };
-    auto str = [&](const std::string& p, const std::string& v) {
-        SummaryEntry x;
-        x.path = "convergence/" + p;
-        x.s = {v};
-        x.is_string = true;
-        e.push_back(std::move(x));
-    };
     std::vector<double> w = width_;
     for (double& x : w)
         if (!std::isfinite(x)) x = std::numeric_limits<double>::max();  // not yet defined (documented)
-    vec("n", n_);
-    vec("ci_width", w);
-    vec("wall_seconds", wall_);
-    SummaryEntry g;
-    g.path = "convergence/target";
-    g.shape = {0};
-    g.d = {goal()};
-    e.push_back(std::move(g));
-    str("output", target_.output);
-    str("measure", target_.st_width > 0 ? "st_width" : "ci_halfwidth");
-    str("stop", met_ ? "met" : "budget");
-    return e;
+    return {SummaryEntry::doubles("convergence/n", n_),
+            SummaryEntry::doubles("convergence/ci_width", std::move(w)),
+            SummaryEntry::doubles("convergence/wall_seconds", wall_),
+            SummaryEntry::doubles("convergence/target", {goal()}, {0}),
+            SummaryEntry::strings("convergence/output", {target_.output}),
+            SummaryEntry::strings("convergence/measure", {target_.st_width > 0 ? "st_width" : "ci_halfwidth"}),
+            SummaryEntry::strings("convergence/stop", {met_ ? "met" : "budget"})};
 }
 
 }  // namespace tribomc::ensemble

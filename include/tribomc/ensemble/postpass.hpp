@@ -35,7 +35,16 @@ struct SummaryEntry {
     bool is_string = false;
     /// Every number finite (always true for int and string entries).
     bool finite() const;
+
+    /// float64 data (shape {0}: a scalar), int64 data, or variable-length strings.
+    static SummaryEntry doubles(std::string path, std::vector<double> d, std::vector<hsize_t> shape = {});
+    static SummaryEntry ints(std::string path, std::vector<std::int64_t> i, std::vector<hsize_t> shape = {});
+    static SummaryEntry strings(std::string path, std::vector<std::string> s);
 };
+
+/// A whole 1-D column of n rows (e.g. "samples/status"), read in blocks.
+std::vector<std::int8_t> read_int8_column(hid_t file, const std::string& path, std::int64_t n);
+std::vector<double> read_double_column(hid_t file, const std::string& path, std::int64_t n);
 
 struct PostpassOptions {
     std::vector<double> quantile_levels;                 // default: uq::default_quantile_levels()

@@ -56,6 +56,12 @@ std::vector<AnalysisItem> analysis_items(hid_t f, const Layout& L, const io::Sce
 std::vector<SummaryEntry> analysis_pass(hid_t f, const Layout& L, const io::Scene& scene, const uq::Design& design,
                                         const std::vector<AnalysisItem>& items);
 
+/// An analysis output from the rows: a scalar's `column` with NaN where status ≠ 0, or for
+/// "orbit:CLASS" the class indicator (1 in the class, 0 not, NaN where status ≠ 0; `column` unused).
+/// Throws std::invalid_argument for an unknown class. Shared by the post-pass and the target run.
+std::vector<double> output_values(const std::string& output, std::span<const std::int8_t> status,
+                                  std::span<const std::int8_t> orbit, std::vector<double> column);
+
 /// The /sensitivity/<output>/ entries of one output column y (one value per row, NaN for failed
 /// rows), with the inputs X (rows × d) as stored in /inputs/values: the pure arrangement step of
 /// analysis_pass, exposed for tests. `undefined` receives "method: reason" lines.
