@@ -3,6 +3,7 @@
 
 #include <toml++/toml.h>
 
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -27,6 +28,21 @@ std::vector<std::string> physical_input_names();
 /// model (error naming uncertain.NAME.lower/upper). No-op without [physical] and without
 /// uncertain physical keys. Replaces check_uncertain_support() for scenes with [physical].
 void finish_physical(Scene& s, const toml::table& root);
+
+/// One uncertain input at a corner of the support box: its table, the value, and whether it is
+/// the upper bound.
+struct SupportCorner {
+    const uq::DistributionSpec* spec;
+    double x;
+    bool upper;
+};
+/// Checks each uncertain input against its own range (uq::check_support), then calls
+/// `visit(corner)` for every corner of the box spanned by the bounded inputs (none when no input
+/// is bounded or more than 12 are: 2^12 corners at most). Shared by check_uncertain_support
+/// (scene.cpp) and finish_physical, which map and validate a corner differently.
+void for_each_support_corner(const Scene& s, const std::function<void(const std::vector<SupportCorner>&)>& visit);
+/// The error blaming `c` for an invalid corner: uncertain.NAME.lower / upper / values = its value.
+[[noreturn]] void throw_support_corner(const SupportCorner& c, const std::string& allowed, const std::string& detail);
 
 /// With [physical]: the derived parameters (which the effective [model] section must not list,
 /// so that the effective scene parses again).

@@ -140,28 +140,15 @@ void finish_physical(Scene& s, const toml::table& root) {
     // The support of the uncertain inputs: each input's own range (uq::check_support knows the
     // physical keys through model::param_range), then every corner of the box spanned by the
     // bounded inputs mapped through eq. 15 (the regime conditions are monotone in each input).
-    struct B {
-        const uq::DistributionSpec* spec;
-        double lo, hi;
-    };
-    std::vector<B> bounded;
-    for (const auto& d : s.uncertain) {
-        const uq::Distribution dist(d);
-        uq::check_support(dist);
-        if (dist.bounded()) bounded.push_back({&d, dist.lower(), dist.upper()});
-    }
-    if (bounded.empty() || bounded.size() > 12) return;
-    const std::size_t n = bounded.size();
-    for (std::size_t c = 0; c < (std::size_t{1} << n); ++c) {
+    for_each_support_corner(s, [&](const std::vector<SupportCorner>& corner) {
         model::Physical pc = ph;
         model::Params qc = s.problem.params;
-        std::string corner;
-        for (std::size_t i = 0; i < n; ++i) {
-            const double x = (c >> i) & 1u ? bounded[i].hi : bounded[i].lo;
-            const std::string& name = bounded[i].spec->name;
-            if (model::is_physical_name(name)) model::set_physical(pc, name, x);
-            else model::set_param(qc, name, x);
-            corner += (corner.empty() ? "" : ", ") + name + " = " + format_number(x);
+        std::string text;
+        for (const auto& c : corner) {
+            const std::string& name = c.spec->name;
+            if (model::is_physical_name(name)) model::set_physical(pc, name, c.x);
+            else model::set_param(qc, name, c.x);
+            text += (text.empty() ? "" : ", ") + name + " = " + format_number(c.x);
         }
         std::string failed_key, allowed, what;
         try {
@@ -172,19 +159,15 @@ void finish_physical(Scene& s, const toml::table& root) {
             allowed = e.allowed();
             what = e.what();
         }
-        if (failed_key.empty() && what.empty()) continue;
+        if (failed_key.empty() && what.empty()) return;
         // Blame the input the failed check names when it is uncertain, else the first one.
         std::size_t blame = 0;
-        for (std::size_t i = 0; i < n; ++i)
-            if ("physical." + bounded[i].spec->name == failed_key || "model." + bounded[i].spec->name == failed_key)
+        for (std::size_t i = 0; i < corner.size(); ++i)
+            if ("physical." + corner[i].spec->name == failed_key || "model." + corner[i].spec->name == failed_key)
                 blame = i;
-        const auto& d = *bounded[blame].spec;
-        const bool upper = (c >> blame) & 1u;
-        const char* field = d.kind == uq::DistKind::Values ? "values" : upper ? "upper" : "lower";
-        throw ConfigError("uncertain." + d.name + "." + field, format_number(upper ? bounded[blame].hi : bounded[blame].lo),
-                          allowed,
-                          "the support of the uncertain inputs reaches an invalid model (at " + corner + ": " + what + ")");
-    }
+        throw_support_corner(corner[blame], allowed,
+                             "the support of the uncertain inputs reaches an invalid model (at " + text + ": " + what + ")");
+    });
 }
 
 std::vector<std::string> derived_model_keys(const Scene& s) {

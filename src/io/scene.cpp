@@ -180,41 +180,25 @@ std::string corner_text(const std::vector<std::pair<std::string, double>>& c) {
 // nominal values; unbounded inputs (normal, lognormal) that break it fail per sample instead.
 void check_uncertain_support(const Scene& s) {
     if (s.problem.params.kind != ModelKind::Bush) return;
-    struct B {
-        const uq::DistributionSpec* spec;
-        double lo, hi;
-    };
-    std::vector<B> bounded;
-    for (const auto& d : s.uncertain) {
-        const uq::Distribution dist(d);
-        uq::check_support(dist);
-        if (dist.bounded()) bounded.push_back({&d, dist.lower(), dist.upper()});
-    }
-    if (bounded.empty() || bounded.size() > 12) return;  // 2^12 corners at most
-    const std::size_t n = bounded.size();
-    for (std::size_t c = 0; c < (std::size_t{1} << n); ++c) {
+    for_each_support_corner(s, [&](const std::vector<SupportCorner>& corner) {
         model::Params p = s.problem.params;
-        std::vector<std::pair<std::string, double>> corner;
-        for (std::size_t i = 0; i < n; ++i) {
-            const double x = (c >> i) & 1u ? bounded[i].hi : bounded[i].lo;
-            model::set_param(p, bounded[i].spec->name, x);
-            corner.emplace_back(bounded[i].spec->name, x);
+        std::vector<std::pair<std::string, double>> values;
+        for (const auto& c : corner) {
+            model::set_param(p, c.spec->name, c.x);
+            values.emplace_back(c.spec->name, c.x);
         }
         try {
             model::validate(p, "");
         } catch (const ConfigError& e) {
             // Blame the input the failed check names when it is uncertain, else the first one.
             std::size_t blame = 0;
-            for (std::size_t i = 0; i < n; ++i)
-                if (bounded[i].spec->name == e.key()) blame = i;
-            const auto& d = *bounded[blame].spec;
-            const bool upper = (c >> blame) & 1u;
-            const char* field = d.kind == uq::DistKind::Values ? "values" : upper ? "upper" : "lower";
-            throw ConfigError("uncertain." + d.name + "." + field, format_number(corner[blame].second), e.allowed(),
-                              "the support of the uncertain inputs reaches an invalid model (at " + corner_text(corner) +
-                                  ", model." + e.key() + " fails)");
+            for (std::size_t i = 0; i < corner.size(); ++i)
+                if (corner[i].spec->name == e.key()) blame = i;
+            throw_support_corner(corner[blame], e.allowed(),
+                                 "the support of the uncertain inputs reaches an invalid model (at " + corner_text(values) +
+                                     ", model." + e.key() + " fails)");
         }
-    }
+    });
 }
 
 void apply_effects(Scene& s) {
@@ -827,5 +811,39 @@ const std::vector<KeyDoc>& scene_key_docs() {
     }();
     return docs;
 }
+
+// ---- support corners (shared with physical_io.cpp) ----------------------------------------------
+
+namespace detail {
+
+void for_each_support_corner(const Scene& s, const std::function<void(const std::vector<SupportCorner>&)>& visit) {
+    struct B {
+        const uq::DistributionSpec* spec;
+        double lo, hi;
+    };
+    std::vector<B> bounded;
+    for (const auto& d : s.uncertain) {
+        const uq::Distribution dist(d);
+        uq::check_support(dist);
+        if (dist.bounded()) bounded.push_back({&d, dist.lower(), dist.upper()});
+    }
+    if (bounded.empty() || bounded.size() > 12) return;  // 2^12 corners at most
+    const std::size_t n = bounded.size();
+    std::vector<SupportCorner> corner(n);
+    for (std::size_t c = 0; c < (std::size_t{1} << n); ++c) {
+        for (std::size_t i = 0; i < n; ++i) {
+            const bool upper = (c >> i) & 1u;
+            corner[i] = {bounded[i].spec, upper ? bounded[i].hi : bounded[i].lo, upper};
+        }
+        visit(corner);
+    }
+}
+
+void throw_support_corner(const SupportCorner& c, const std::string& allowed, const std::string& detail) {
+    const char* field = c.spec->kind == uq::DistKind::Values ? "values" : c.upper ? "upper" : "lower";
+    throw ConfigError("uncertain." + c.spec->name + "." + field, format_number(c.x), allowed, detail);
+}
+
+}  // namespace detail
 
 }  // namespace tribomc::io
