@@ -5,8 +5,9 @@
 #
 #   scripts/slurm_local.sh [TRIBOMC] [SCENE] [WORKDIR]
 #
-# Everything the cluster writes (config, state, spool, logs, munge key and socket) lives in
-# WORKDIR (default: a fresh temporary folder); no system service is touched. Pitfalls handled
+# Everything the cluster writes (config, state, spool, logs) lives in WORKDIR (default: a fresh
+# temporary folder), the munge key and socket in a folder of their own under /tmp (removed at the
+# end); no system service is touched. Pitfalls handled
 # here (TOOLCHAIN.md): the munge socket directory must be 0755 and the key 0600, owned by munge's
 # user; clients find the config through SLURM_CONF and munge through AuthInfo=socket=...;
 # NodeAddr=127.0.0.1 and `slurmd -N $(hostname -s)` avoid name resolution; proctrack/linuxproc
@@ -30,13 +31,17 @@ host=$(hostname -s)
 cpus=$(nproc)
 user=$(id -un)
 munge_user=$(stat -c %U /etc/munge 2>/dev/null || echo root)
-mkdir -p "$work"/{state,spool,log,tmp,munge/run,munge/lib,munge/log,job}
-chmod 0755 "$work" "$work/munge" "$work/munge/run"
-key="$work/munge/munge.key"
+# munged runs as munge's user and must reach its files through every parent folder: WORKDIR may
+# sit below a private folder (a mktemp -d clone is 0700), so the munge files get a folder of their
+# own directly under /tmp.
+mdir=$(mktemp -d /tmp/tribomc-munge.XXXXXX)
+mkdir -p "$work"/{state,spool,log,tmp,job} "$mdir"/{run,lib,log}
+chmod 0755 "$work" "$mdir" "$mdir/run"
+key="$mdir/munge.key"
 dd if=/dev/urandom of="$key" bs=1024 count=1 status=none
 chmod 0600 "$key"
-chown -R "$munge_user" "$work/munge"
-sock="$work/munge/run/munge.socket"
+chown -R "$munge_user" "$mdir"
+sock="$mdir/run/munge.socket"
 
 cat > "$work/slurm.conf" <<CONF
 ClusterName=tribomc-local
@@ -74,15 +79,17 @@ cleanup() {
   [ -f "$work/slurmctld.pid" ] && kill "$(cat "$work/slurmctld.pid")" 2>/dev/null
   sleep 1
   [ -n "$munged_pid" ] && kill "$munged_pid" 2>/dev/null
-  [ -f "$work/munge/munged.pid" ] && kill "$(cat "$work/munge/munged.pid")" 2>/dev/null
+  [ -f "$mdir/munged.pid" ] && kill "$(cat "$mdir/munged.pid")" 2>/dev/null
+  sleep 0.2
+  rm -rf "$mdir"
 }
 trap cleanup EXIT
 
 t0=$(date +%s)
 runuser_cmd=()
 [ "$munge_user" != root ] && [ "$(id -u)" = 0 ] && runuser_cmd=(runuser -u "$munge_user" --)
-"${runuser_cmd[@]}" munged --key-file="$key" --socket="$sock" --pid-file="$work/munge/munged.pid" \
-  --log-file="$work/munge/log/munged.log" --seed-file="$work/munge/lib/munged.seed" --force
+"${runuser_cmd[@]}" munged --key-file="$key" --socket="$sock" --pid-file="$mdir/munged.pid" \
+  --log-file="$mdir/log/munged.log" --seed-file="$mdir/lib/munged.seed" --force
 slurmctld -f "$SLURM_CONF"
 slurmd -f "$SLURM_CONF" -N "$host"
 for _ in $(seq 1 60); do
