@@ -90,7 +90,7 @@ void run_wp(const WpArgs& a) {
                     found = true;
                 }
             if (!found)
-                throw ConfigError("--method", m, "rk, modal-none, modal-quasistatic, modal-memory, pde, direct");
+                throw ConfigError("--method", m, "colloc, rk, modal-none, modal-quasistatic, modal-memory, pde, direct");
         }
         o.sweeps = keep;
     }
@@ -155,7 +155,7 @@ const cli::Registrar reg(50, [](CLI::App& app) {
     cmd->add_option("--out", args.out, "output directory (default: work-precision)");
     cmd->add_option("--repeats", args.repeats, "runs per setting; the wall time is their median (default 3)");
     cmd->add_option("--method", args.methods,
-                    "sweep only these methods: rk, modal-none, modal-quasistatic, modal-memory, pde, direct");
+                    "sweep only these methods: colloc, rk, modal-none, modal-quasistatic, modal-memory, pde, direct");
     cmd->add_flag("--quick", args.quick, "three settings per method (a smoke run)");
     cmd->add_flag("--no-plot", args.no_plot, "write the CSV only");
     cmd->add_option("--plot-script", args.plot_script, "path of scripts/plot_work_precision.py");

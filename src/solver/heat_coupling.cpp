@@ -266,12 +266,12 @@ struct StepCache {
 
 class KernelCoupling final : public Coupling {
 public:
-    KernelCoupling(const model::Params& p, bool wear, const Kernel& k, const HeatCouplingKnobs& kn)
-        : h_(p.h_U), kw_(p.kw), wear_(wear), nodes_(kn.flux_nodes), K_(kn.predictor), qp_(k.qp), qt_(k.qt),
-          modes_(k.eigen_modes) {
+    KernelCoupling(const model::Params& p, bool wear, const Kernel& k, const HeatCouplingKnobs& kn, bool colloc)
+        : h_(p.h_U), kw_(p.kw), wear_(wear), colloc_(colloc), nodes_(kn.flux_nodes), K_(colloc ? 0 : kn.predictor),
+          qp_(k.qp), qt_(k.qt), modes_(k.eigen_modes) {
         std::vector<int> fast;
         for (int j = 0; j < k.size(); ++j) {
-            if (k.lambda[static_cast<std::size_t>(j)] <= kn.ode_rate) {
+            if (!colloc && k.lambda[static_cast<std::size_t>(j)] <= kn.ode_rate) {
                 slam_.push_back(k.lambda[static_cast<std::size_t>(j)]);
                 swp_.push_back(k.wp[static_cast<std::size_t>(j)]);
                 swt_.push_back(k.wt[static_cast<std::size_t>(j)]);
@@ -323,6 +323,7 @@ public:
     void initial(double* z) const override { std::fill(z, z + size(), 0.0); }
 
     double contact(double t, const double* z, double g) const override {
+        if (colloc_ && col_in_step(t)) return h_(t) - (wear_ ? z[0] : 0.0) + col_eval(t - t_cur_, false);
         double P0 = h_(t) - (wear_ ? z[ns_ + K_] : 0.0), T = qp_;
         for (int i = ns_; i-- > 0;) P0 += swp_[static_cast<std::size_t>(i)] * z[i];
         const bool at_start = !(t - t_cur_ > 0.0) && !in_post(t);
@@ -346,6 +347,7 @@ public:
     }
 
     double theta(double t, const double* z, double g, double p) const override {
+        if (colloc_ && col_in_step(t)) return col_eval(t - t_cur_, true);
         const double Q = g * p;
         double th = 0.0, T = qt_;
         for (int i = ns_; i-- > 0;) th += swt_[static_cast<std::size_t>(i)] * z[i];
@@ -358,6 +360,10 @@ public:
     void accept_step(double t0, double t1, const std::function<double(double)>& Q, const double* z1) override {
         const double h = t1 - t0;
         if (!(h > 0.0)) return;
+        if (colloc_) {
+            col_accept(t0, t1);
+            return;
+        }
         // Sample Q first: it calls contact(), which must still see the state at t0.
         const heat::StepPoly poly = heat::fit_step(Q, t0, h, nodes_);
         const int deg = nodes_ - 1;
@@ -403,20 +409,156 @@ public:
         Q0_ = D[0];  // replaced by the post-event flux when the next step starts after an event
     }
 
+    bool collocation() const override { return colloc_; }
+
+    double thermal_affine(double delta, double hs, int deg, double* coef) const override {
+        // Fast states at Δ: the free decay plus the exact response to Q̂(u) = Σ_m c_m·(u/hs)^m,
+        // ∫₀^Δ e^{−λ(Δ−u)}(u/hs)^m du = Δ·(Δ/hs)^m·m!·φ_{m+1}(−λΔ), summed over the modes (Bk_m);
+        // the quasi-static tail adds qp·Q̂(Δ).
+        if (deg >= kMaxBk) throw std::invalid_argument("thermal_affine: degree " + std::to_string(deg));
+        double r = 1.0;
+        const double x = delta / hs;
+        if (F_.n == 0 || !(delta > 0.0)) {
+            if (coef)
+                for (int m = 0; m <= deg; ++m, r *= x) coef[m] = qp_ * r;
+            return F_.n == 0 ? 0.0 : sum_p_;
+        }
+        const KernelSums& S = kernel_sums(delta, deg, false);
+        if (coef)
+            for (int m = 0; m <= deg; ++m, r *= x) coef[m] = (delta * S.Bp[static_cast<std::size_t>(m)] + qp_) * r;
+        if (!colloc_) return free_response(S, false);
+        double fp, ft;
+        free_response2(S, fp, ft);
+        return fp;
+    }
+
+    void set_step_flux(double h, int deg, const double* c) override {
+        if (deg >= kMaxBk) throw std::invalid_argument("set_step_flux: degree " + std::to_string(deg));
+        col_h_ = h;
+        col_deg_ = deg;
+        for (int m = 0; m <= deg; ++m) col_c_[static_cast<std::size_t>(m)] = c[m];
+        col_set_ = true;
+        col_memo_ok_ = false;
+    }
+
     double max_step() const override { return max_step_; }
-    double step_ladder() const override { return F_.n > 0 ? kLadder : 0.0; }
+    double step_ladder() const override { return F_.n > 0 ? (colloc_ ? kColLadder : kLadder) : 0.0; }
     std::vector<double> breakpoints() const override { return h_.breakpoints(); }
     int modes() const override { return modes_; }
     long work() const override { return updates_; }
 
 private:
     static constexpr int kMaxProbes = 4;
+    static constexpr int kMaxBk = 13;  // kernel sums Bk_m, m ≤ 12 (collocation: nodes − 1 ≤ 11)
     static constexpr int kTerms = 19;
     // Step sizes 2^(k/8): 8 rungs per octave (steps at most 9 % below what the error control
     // allows), so that kernel_sums' entries serve the stages of many steps.
-    static constexpr double kLadder = 8.0;  // Taylor terms for λΔ < 1: 1/19! ≈ 8e-18
+    static constexpr double kLadder = 8.0;
+    // The collocation step: 2 rungs per octave (its node weights, kernel sums and propagators are
+    // cached per step size; fewer distinct sizes cost less than the ≤ 29 % shorter steps, measured
+    // 14.7 M against 16.1 M instructions with 8 rungs on the Figure 3 scene).
+    static constexpr double kColLadder = 2.0;  // Taylor terms for λΔ < 1: 1/19! ≈ 8e-18
     // Probe i decays at rate (i + 1)·kProbeRate: bounded states (|y| ≤ max Q/ρ), distinct over a step.
     static constexpr double kProbeRate = 0.5;
+
+    // ---- collocation (solver.heat_step = "collocation") ----
+    // The step's flux polynomial Q̂(u) = Σ_m col_c_[m]·(u/col_h_)^m from t_cur_ (set_step_flux):
+    // contact() and theta() inside the step are the exact response to it, from the same kernel
+    // sums as thermal_affine (so an output at a node is the collocation's own p), and accept_step
+    // advances every mode exactly with it (col_accept).
+    bool col_in_step(double t) const { return col_set_ && t > t_cur_ && t <= t_cur_ + col_h_ * (1.0 + 1e-12); }
+    double col_eval(double delta, bool theta) const {
+        // p and θ are asked at the same times (outputs): both from one pass, the second from the memo
+        if (!(col_memo_ok_ && delta == col_memo_d_)) {
+            const KernelSums& S = kernel_sums(delta, col_deg_, theta);
+            double vp = 0.0, vt = 0.0;
+            free_response2(S, vp, vt);
+            const double x = delta / col_h_;
+            double r = 1.0;
+            for (int m = 0; m <= col_deg_; ++m, r *= x) {
+                const double c = r * col_c_[static_cast<std::size_t>(m)];
+                vp += (delta * S.Bp[static_cast<std::size_t>(m)] + qp_) * c;
+                vt += (delta * S.Bt[static_cast<std::size_t>(m)] + qt_) * c;
+            }
+            col_memo_ok_ = true;
+            col_memo_d_ = delta;
+            col_memo_p_ = vp;
+            col_memo_t_ = vt;
+        }
+        return theta ? col_memo_t_ : col_memo_p_;
+    }
+    mutable bool col_memo_ok_ = false;
+    mutable double col_memo_d_ = 0.0, col_memo_p_ = 0.0, col_memo_t_ = 0.0;
+    // Per-mode propagator over a step h for the monomial flux basis: a_j(h) = e_j·a_j(0) +
+    // Σ_m M[m·n + j]·c_m with M = h·m!·φ_{m+1}(−λ_j h) (column m over the modes); cached per
+    // canonical h (steps come from the ladder, so most steps find theirs).
+    struct Prop {
+        double h = -1.0;
+        int deg = -1;
+        std::vector<double> e, M;
+    };
+    const Prop& propagator(double h_in, int deg) const {
+        const double h = canonical_delta(h_in);
+        std::uint64_t b;
+        std::memcpy(&b, &h, sizeof b);
+        Prop& P = props_[static_cast<std::size_t>(((b >> 16) * 0x9E3779B97F4A7C15ull) >> 58)];
+        if (P.h == h && P.deg == deg) return P;
+        P.h = h;
+        P.deg = deg;
+        const int w = deg + 1, n = F_.n;
+        P.e.resize(static_cast<std::size_t>(n));
+        P.M.resize(static_cast<std::size_t>(n * w));
+        // λh < 1: the Taylor path of phi_small, mode by mode
+        const int j1 = F_.first_at_least(1.0 / h);
+        double ph[kMaxDeg + 3];
+        for (int j = 0; j < j1; ++j) {
+            phi_small(F_.lam[static_cast<std::size_t>(j)] * h, w, ph);
+            P.e[static_cast<std::size_t>(j)] = ph[0];
+            for (int m = 0; m < w; ++m) P.M[static_cast<std::size_t>(m * n + j)] = h * fact(m) * ph[m + 1];
+        }
+        if (j1 < n) {
+            // λh ≥ 1: the forward recurrence φ_{k+1} = (1/k! − φ_k)/x (stable there), mode-parallel
+            const int nm = n - j1;
+            const Eigen::Map<const Eigen::ArrayXd> lam(F_.lam.data() + j1, nm);
+            Eigen::Map<Eigen::ArrayXd> e(P.e.data() + j1, nm);
+            auto x = xs_.head(nm);
+            auto r = rs_.head(nm);
+            auto ph1 = ps_.head(nm);
+            x = lam * h;
+            e = (-x.min(745.0)).exp();
+            r = x.inverse();
+            ph1 = e;
+            for (int m = 0; m < w; ++m) {
+                ph1 = (kInvFact[static_cast<std::size_t>(m)] - ph1) * r;  // φ_{m+1}
+                Eigen::Map<Eigen::ArrayXd>(P.M.data() + static_cast<std::size_t>(m * n + j1), nm) = (h * fact(m)) * ph1;
+            }
+        }
+        return P;
+    }
+    void col_accept(double t0, double t1) {
+        const double h = t1 - t0;
+        if (!col_set_ || std::fabs(h - col_h_) > 1e-12 * std::max(1.0, std::fabs(t1)))
+            throw std::logic_error("collocation accept_step without its step flux");
+        const Prop& P = propagator(h, col_deg_);
+        const int w = col_deg_ + 1, n = F_.n;
+        Eigen::Map<Eigen::ArrayXd> av(a_.data(), n);
+        av *= Eigen::Map<const Eigen::ArrayXd>(P.e.data(), n);
+        for (int m = 0; m < w; ++m) av += col_c_[static_cast<std::size_t>(m)] * Eigen::Map<const Eigen::ArrayXd>(P.M.data() + static_cast<std::size_t>(m * n), n);
+        updates_ += F_.n;
+        t_prev_ = t0;
+        t_cur_ = t1;
+        has_post_ = false;
+        col_set_ = false;
+        col_memo_ok_ = false;
+        sum_p_ = (Eigen::Map<const Eigen::ArrayXd>(F_.wp.data(), n) * av).sum();
+        sum_t_ = (Eigen::Map<const Eigen::ArrayXd>(F_.wt.data(), n) * av).sum();
+        pow_ok_ = 0;
+    }
+    bool col_set_ = false;
+    double col_h_ = 0.0;
+    int col_deg_ = 0;
+    std::array<double, kMaxBk> col_c_{};
+    mutable std::vector<Prop> props_ = std::vector<Prop>(64);
 
     bool in_post(double t) const { return has_post_ && t >= t_prev_ && t < t_cur_; }
 
@@ -543,21 +685,8 @@ private:
         // Kernel sums over the fast modes: Afree = Σ w e^{−λΔ} a0 (the state's part) and
         // Bk = Σ w·k!·φ_{k+1}(−λΔ), which depend on Δ only and are cached (kernel_sums).
         const KernelSums& S = kernel_sums(delta, deg, theta);
-        const std::array<double, kMaxProbes + 3>& Bk = S.Bk;
-        double Afree = 0.0;
-        if (S.j1 > 0) {
-            // modes with λΔ < 1: Σ w·a·e^{−λΔ} = Σ_i (−Δ)^i/i!·Σ w·a·λ^i over the prefix power sums
-            ensure_pow(S.j1);
-            const double* Av = (theta ? At_ : Ap_).data() + static_cast<std::size_t>(S.j1) * kTerms;
-            double di = 1.0;  // (−Δ)^i
-            for (int i = 0; i < kTerms; ++i, di *= -S.delta) Afree += di * kInvFact[static_cast<std::size_t>(i)] * Av[i];
-        }
-        if (S.jdead > S.j1) {
-            const int nm = S.jdead - S.j1;
-            const std::vector<double>& w = theta ? F_.wt : F_.wp;
-            const Eigen::Map<const Eigen::ArrayXd> wv(w.data() + S.j1, nm), av(a_.data() + S.j1, nm), ev(S.e.data(), nm);
-            Afree += (wv * av * ev).sum();
-        }
+        const auto& Bk = S.B(theta);
+        const double Afree = free_response(S, theta);
         double F0 = 0.0, F1 = 0.0;
         for (int k = 0; k <= deg; ++k) {
             F0 += c0[static_cast<std::size_t>(k)] * Bk[static_cast<std::size_t>(k)];
@@ -575,12 +704,13 @@ private:
     struct KernelSums {
         double delta = -1.0;
         int deg = -1;
-        bool theta = false;
         int j1 = 0, jdead = 0;
-        std::array<double, kMaxProbes + 3> Bk{};
+        std::array<double, kMaxBk> Bp{}, Bt{};  // p and θ weights, deg < kMaxBk
+        const std::array<double, kMaxBk>& B(bool theta) const { return theta ? Bt : Bp; }
         std::vector<double> e;  // e^{−λ_jΔ}, j ∈ [j1, jdead)
+        std::vector<double> elow;  // collocation: e^{−λ_jΔ}, j < j1 (the free response without power sums)
     };
-    static constexpr int kSumsCache = 2048;
+    static constexpr int kSumsBits = 10;  // 1024 slots: a sample meets ~500 distinct Δ (set-up cost: their zeroing)
     static double canonical_delta(double d) {
         std::uint64_t b;
         std::memcpy(&b, &d, sizeof b);
@@ -588,18 +718,17 @@ private:
         std::memcpy(&d, &b, sizeof b);
         return d;
     }
-    const KernelSums& kernel_sums(double delta_in, int deg, bool theta) const {
+    const KernelSums& kernel_sums(double delta_in, int deg, bool /*theta: both are kept*/) const {
         const double delta = canonical_delta(delta_in);
         std::uint64_t b;
         std::memcpy(&b, &delta, sizeof b);
-        const auto slot = static_cast<std::size_t>(((b >> 16) * 0x9E3779B97F4A7C15ull) >> 53) * 2 + (theta ? 1 : 0);
+        const auto slot = static_cast<std::size_t>(((b >> 16) * 0x9E3779B97F4A7C15ull) >> (64 - kSumsBits));
         KernelSums& S = sums_[slot];
-        if (S.delta == delta && S.deg == deg && S.theta == theta) return S;
+        if (S.delta == delta && S.deg == deg) return S;
         S.delta = delta;
         S.deg = deg;
-        S.theta = theta;
-        S.Bk.fill(0.0);
-        const std::vector<double>& w = theta ? F_.wt : F_.wp;
+        S.Bp.fill(0.0);
+        S.Bt.fill(0.0);
         S.jdead = F_.first_at_least(kDead / delta);
         // Modes with λΔ < 1 by their Taylor series in Δ over prefix power sums (kTerms terms:
         // (λΔ)^i/i! < 1e-17 beyond), instead of one exponential each:
@@ -607,21 +736,28 @@ private:
         S.j1 = std::min(jpow_, F_.first_at_least(1.0 / delta));
         if (S.j1 > 0) {
             const std::size_t st = static_cast<std::size_t>(jpow_ + 1), J = static_cast<std::size_t>(S.j1);
-            const std::vector<double>& Wv = theta ? Wt_ : Wp_;
             double di = 1.0;  // (−Δ)^i
             for (int i = 0; i < kTerms; ++i, di *= -delta) {
-                const double Wi = Wv[static_cast<std::size_t>(i) * st + J];
-                for (int k = 0; k <= deg; ++k)
-                    S.Bk[static_cast<std::size_t>(k)] += di * fact(k) * kInvFact[static_cast<std::size_t>(i + k + 1)] * Wi;
+                const double Wpi = Wp_[static_cast<std::size_t>(i) * st + J], Wti = Wt_[static_cast<std::size_t>(i) * st + J];
+                for (int k = 0; k <= deg; ++k) {
+                    const double f = di * fact(k) * kInvFact[static_cast<std::size_t>(i + k + 1)];
+                    S.Bp[static_cast<std::size_t>(k)] += f * Wpi;
+                    S.Bt[static_cast<std::size_t>(k)] += f * Wti;
+                }
             }
         }
         const int nm = S.jdead - S.j1;
         S.e.resize(static_cast<std::size_t>(std::max(nm, 0)));
+        if (colloc_ && S.j1 > 0) {
+            S.elow.resize(static_cast<std::size_t>(S.j1));
+            Eigen::Map<Eigen::ArrayXd>(S.elow.data(), S.j1) = (-(Eigen::Map<const Eigen::ArrayXd>(F_.lam.data(), S.j1) * delta)).exp();
+        }
         if (nm > 0 && F_.lam[static_cast<std::size_t>(S.j1)] * delta >= 1.0) {
             // 1 ≤ λΔ < 40: one exponential per mode, vectorised (Eigen's packet exp), then the
             // forward recurrence φ_{k+1} = (1/k! − φ_k)/x of phi_small, mode-parallel.
             using Arr = Eigen::ArrayXd;
-            const Eigen::Map<const Arr> lam(F_.lam.data() + S.j1, nm), wv(w.data() + S.j1, nm);
+            const Eigen::Map<const Arr> lam(F_.lam.data() + S.j1, nm), wp(F_.wp.data() + S.j1, nm),
+                wt(F_.wt.data() + S.j1, nm);
             Eigen::Map<Arr> e(S.e.data(), nm);
             auto x = xs_.head(nm);
             auto r = rs_.head(nm);
@@ -630,10 +766,12 @@ private:
             e = (-x).exp();
             r = x.inverse();
             ph1 = (1.0 - e) * r;  // φ1
-            S.Bk[0] += (wv * ph1).sum();
+            S.Bp[0] += (wp * ph1).sum();
+            S.Bt[0] += (wt * ph1).sum();
             for (int k = 1; k <= deg; ++k) {
                 ph1 = (kInvFact[static_cast<std::size_t>(k)] - ph1) * r;  // φ_{k+1}
-                S.Bk[static_cast<std::size_t>(k)] += fact(k) * (wv * ph1).sum();
+                S.Bp[static_cast<std::size_t>(k)] += fact(k) * (wp * ph1).sum();
+                S.Bt[static_cast<std::size_t>(k)] += fact(k) * (wt * ph1).sum();
             }
         } else {
             double ph[kMaxDeg + 3];
@@ -641,25 +779,88 @@ private:
                 const double x = F_.lam[static_cast<std::size_t>(j)] * delta;
                 phi_small(x, deg + 1, ph);
                 S.e[static_cast<std::size_t>(j - S.j1)] = ph[0];
-                for (int k = 0; k <= deg; ++k) S.Bk[static_cast<std::size_t>(k)] += w[static_cast<std::size_t>(j)] * fact(k) * ph[k + 1];
+                for (int k = 0; k <= deg; ++k) {
+                    S.Bp[static_cast<std::size_t>(k)] += F_.wp[static_cast<std::size_t>(j)] * fact(k) * ph[k + 1];
+                    S.Bt[static_cast<std::size_t>(k)] += F_.wt[static_cast<std::size_t>(j)] * fact(k) * ph[k + 1];
+                }
             }
         }
         if (S.jdead < F_.n) {
             // e^{−x} ≈ 0: k!·φ_{k+1}(−x) = Σ_{i≤k} (−1)^{k−i}·(k!/i!)·x^{i−k−1}.
             const double lJ = F_.lam[static_cast<std::size_t>(S.jdead)], r = 1.0 / (lJ * delta);
-            double rS[kMaxProbes + 4];  // r^m·Ŝ_m, m = 1..deg+1
+            double rSp[kMaxBk + 1], rSt[kMaxBk + 1];  // r^m·Ŝ_m, m = 1..deg+1
             double rm = 1.0;
             for (int m = 1; m <= deg + 1; ++m) {
                 rm *= r;
-                rS[m] = rm * (theta ? F_.st(m, S.jdead) : F_.sp(m, S.jdead));
+                rSp[m] = rm * F_.sp(m, S.jdead);
+                rSt[m] = rm * F_.st(m, S.jdead);
             }
             for (int k = 0; k <= deg; ++k) {
-                double sum = 0.0;
-                for (int i = 0; i <= k; ++i) sum += ((k - i) % 2 ? -1.0 : 1.0) * fact(k) * kInvFact[static_cast<std::size_t>(i)] * rS[k + 1 - i];
-                S.Bk[static_cast<std::size_t>(k)] += sum;  // Σ w/(λΔ)^m = r^m·Ŝ_m
+                double sp = 0.0, stt = 0.0;
+                for (int i = 0; i <= k; ++i) {
+                    const double f = ((k - i) % 2 ? -1.0 : 1.0) * fact(k) * kInvFact[static_cast<std::size_t>(i)];
+                    sp += f * rSp[k + 1 - i];
+                    stt += f * rSt[k + 1 - i];
+                }
+                S.Bp[static_cast<std::size_t>(k)] += sp;  // Σ w/(λΔ)^m = r^m·Ŝ_m
+                S.Bt[static_cast<std::size_t>(k)] += stt;
             }
         }
         return S;
+    }
+
+    // free_response for p and θ in one pass.
+    void free_response2(const KernelSums& S, double& fp, double& ft) const {
+        fp = ft = 0.0;
+        if (colloc_) {  // the decays of all live modes (no prefix power sums to rebuild every step)
+            if (S.j1 > 0) {
+                const int nl = S.j1;
+                const Eigen::Map<const Eigen::ArrayXd> wp(F_.wp.data(), nl), wt(F_.wt.data(), nl), av(a_.data(), nl),
+                    ev(S.elow.data(), nl);
+                auto ae = rs_.head(nl);
+                ae = av * ev;
+                fp += (wp * ae).sum();
+                ft += (wt * ae).sum();
+            }
+        } else if (S.j1 > 0) {
+            ensure_pow(S.j1);
+            const double* Ap = Ap_.data() + static_cast<std::size_t>(S.j1) * kTerms;
+            const double* At = At_.data() + static_cast<std::size_t>(S.j1) * kTerms;
+            double di = 1.0;
+            for (int i = 0; i < kTerms; ++i, di *= -S.delta) {
+                const double f = di * kInvFact[static_cast<std::size_t>(i)];
+                fp += f * Ap[i];
+                ft += f * At[i];
+            }
+        }
+        if (S.jdead > S.j1) {
+            const int nm = S.jdead - S.j1;
+            const Eigen::Map<const Eigen::ArrayXd> wp(F_.wp.data() + S.j1, nm), wt(F_.wt.data() + S.j1, nm),
+                av(a_.data() + S.j1, nm), ev(S.e.data(), nm);
+            auto ae = xs_.head(nm);
+            ae = av * ev;
+            fp += (wp * ae).sum();
+            ft += (wt * ae).sum();
+        }
+    }
+
+    // Σ_j w_j·e^{−λ_jΔ}·a_j(t_cur_): the fast states' free decay (no flux on the step) at the Δ of S.
+    double free_response(const KernelSums& S, bool theta) const {
+        double Afree = 0.0;
+        if (S.j1 > 0) {
+            // modes with λΔ < 1: Σ w·a·e^{−λΔ} = Σ_i (−Δ)^i/i!·Σ w·a·λ^i over the prefix power sums
+            ensure_pow(S.j1);
+            const double* Av = (theta ? At_ : Ap_).data() + static_cast<std::size_t>(S.j1) * kTerms;
+            double di = 1.0;  // (−Δ)^i
+            for (int i = 0; i < kTerms; ++i, di *= -S.delta) Afree += di * kInvFact[static_cast<std::size_t>(i)] * Av[i];
+        }
+        if (S.jdead > S.j1) {
+            const int nm = S.jdead - S.j1;
+            const std::vector<double>& w = theta ? F_.wt : F_.wp;
+            const Eigen::Map<const Eigen::ArrayXd> wv(w.data() + S.j1, nm), av(a_.data() + S.j1, nm), ev(S.e.data(), nm);
+            Afree += (wv * av * ev).sum();
+        }
+        return Afree;
     }
 
     // e^{−λ_jΔ} for the modes with λΔ < 40 at the output offsets Δ of a step (the grid points
@@ -688,6 +889,7 @@ private:
     model::LoadHistory h_;
     double kw_;
     bool wear_;
+    bool colloc_;  // every kernel state outside the ODE, in-step values by thermal_affine
     int nodes_, K_;
     double qp_, qt_;
     int modes_;
@@ -712,7 +914,7 @@ private:
     mutable std::vector<double> Ap_, At_;
     mutable int pow_ok_ = 0;
     mutable Eigen::ArrayXd xs_, rs_, ps_;  // kernel_sums' work arrays over the fast modes
-    mutable std::vector<KernelSums> sums_ = std::vector<KernelSums>(2 * kSumsCache);
+    mutable std::vector<KernelSums> sums_ = std::vector<KernelSums>(std::size_t{1} << kSumsBits);
     mutable std::vector<Decays> decays_ = std::vector<Decays>(256);
 
     void ensure_pow(int J) const {
@@ -780,7 +982,7 @@ std::unique_ptr<Coupling> make_heat_coupling(const model::Params& p, const model
         case HeatMethod::Direct:
             return make_direct_coupling(p, e, o);  // heat_direct.cpp: O(N²) product integration
     }
-    return std::make_unique<KernelCoupling>(p, e.wear, k, kn);
+    return std::make_unique<KernelCoupling>(p, e.wear, k, kn, o.heat_step == HeatStep::Collocation);
 }
 
 void validate(const HeatCouplingKnobs& kn) {

@@ -8,14 +8,18 @@
 // Displacements are integrated relative to the position at the start of each segment (Δφ), so a
 // rebound of 1e-8 from a stop keeps full relative precision (chatter).
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
+#include <functional>
 #include <limits>
 #include <memory>
 #include <string>
 #include <vector>
 
+#include "colloc.hpp"
 #include "roots.hpp"
 #include "tribomc/model/friction.hpp"
 #include "tribomc/solver/classify.hpp"
@@ -40,6 +44,81 @@ struct Hit {
     HitKind kind = HitKind::None;
     double level = 0.0;  // for Level: the velocity reached
     int dir = 0;         // for Level: +1 reached from below, −1 from above
+};
+
+// Dense output of the current step, as offsets from its start: the DOP853 continuous extension
+// or the collocation polynomial. Event location and the grid outputs read it.
+struct DenseOut {
+    virtual ~DenseOut() = default;
+    virtual double off(int i, double dt, double* dydt = nullptr) const = 0;
+    virtual void all_off(double dt, double* out) const = 0;
+    virtual double t0() const = 0;
+};
+
+struct DopDense final : DenseOut {
+    const Dop853* rk = nullptr;
+    double off(int i, double dt, double* dydt) const override { return rk->dense_off(i, dt, dydt); }
+    void all_off(double dt, double* out) const override { rk->dense_all_off(dt, out); }
+    double t0() const override { return rk->t0(); }
+};
+
+// One Gauss–Lobatto collocation step of the heat-coupled system (colloc.hpp) and its dense output:
+// u_c(σ) = y0_c + Σ_m G[c][m]·σ^{m+1}/(m+1), G[c][m] = h·Σ_k f_k[c]·L_km.
+struct ColStep final : DenseOut {
+    const detail::LobattoTable* T = nullptr;
+    int n = 0, nc = 0;
+    double ta = 0.0, h = 0.0;
+    std::vector<double> y0, Y, F, Yn, P, Q, G, Gi, free, W, coef, qc;  // Gi = G/(m+1)
+    void resize(const detail::LobattoTable& tab, int ncomp) {
+        T = &tab;
+        n = tab.n;
+        nc = ncomp;
+        for (auto* v : {&Y, &F, &Yn}) v->assign(static_cast<std::size_t>(n * nc), 0.0);
+        for (auto* v : {&P, &Q, &free, &coef, &qc}) v->assign(static_cast<std::size_t>(n), 0.0);
+        W.assign(static_cast<std::size_t>(n * n), 0.0);
+        G.assign(static_cast<std::size_t>(n * nc), 0.0);
+        Gi.assign(static_cast<std::size_t>(n * nc), 0.0);
+        y0.assign(static_cast<std::size_t>(nc), 0.0);
+    }
+    const double* y(int i) const { return Y.data() + static_cast<std::size_t>(i * nc); }
+    void build_dense() {
+        for (int c = 0; c < nc; ++c)
+            for (int m = 0; m < n; ++m) {
+                double a = 0.0;
+                for (int k = 0; k < n; ++k) a += F[static_cast<std::size_t>(k * nc + c)] * T->L[static_cast<std::size_t>(k * n + m)];
+                G[static_cast<std::size_t>(c * n + m)] = h * a;
+                Gi[static_cast<std::size_t>(c * n + m)] = h * a / (m + 1);
+            }
+        for (int m = 0; m < n; ++m) {
+            double a = 0.0;
+            for (int k = 0; k < n; ++k) a += Q[static_cast<std::size_t>(k)] * T->L[static_cast<std::size_t>(k * n + m)];
+            qc[static_cast<std::size_t>(m)] = a;
+        }
+    }
+    double off(int i, double dt, double* dydt) const override {
+        const double s = dt / h;
+        const double* gi = Gi.data() + static_cast<std::size_t>(i * n);
+        double u = 0.0;
+        for (int m = n; m-- > 0;) u = u * s + gi[m];
+        if (dydt) {
+            const double* g = G.data() + static_cast<std::size_t>(i * n);
+            double d = 0.0;
+            for (int m = n; m-- > 0;) d = d * s + g[m];
+            *dydt = d / h;
+        }
+        return y0[static_cast<std::size_t>(i)] + u * s;
+    }
+    void all_off(double dt, double* out) const override {
+        for (int i = 0; i < nc; ++i) out[i] = off(i, dt, nullptr);
+    }
+    double t0() const override { return ta; }
+    /// The flux interpolant through the node fluxes at τ (in the step).
+    double flux(double tau) const {
+        const double s = (tau - ta) / h;
+        double r = 0.0;
+        for (int m = n; m-- > 0;) r = r * s + qc[static_cast<std::size_t>(m)];
+        return r;
+    }
 };
 
 std::string fmtd(double x) {
@@ -119,8 +198,18 @@ private:
     // ---- Runge–Kutta path ----
     Hit rk_advance(double tmax, bool events_on = true);
     void rhs(double t, const double* y, double* dy, double phiref) const;
+    /// The right-hand side with the pressure given (p already clamped in the open contact).
+    void rhs_p(double t, const double* y, double* dy, double phiref, double p) const;
+
+    // ---- collocation path (heat coupling, solver.heat_step = "collocation") ----
+    Hit col_advance(double tmax, bool events_on);
+    /// One collocation step of size h from (t, y0) with f0 = y'(t) and the flux Q0 at t; false if
+    /// the fixed-point iteration does not converge. err: the embedded error norm.
+    bool col_step(double t, const double* y0, const double* f0, double Q0, double h, double phiref, double& err);
     Hit rk_find_event(double ta, double tb, double phiref, double& te);
-    void rk_record(double ta, double tb, double phiref, bool include_end);
+    /// Grid outputs on (ta, tb] and extrema at kSub sub-samples, or at the fractions `sub` of the
+    /// step (the collocation nodes, whose kernel sums the step has already computed).
+    void rk_record(double ta, double tb, double phiref, bool include_end, const std::vector<double>* sub = nullptr);
     double next_breakpoint(double t) const;
 
     const Problem& pr_;
@@ -142,6 +231,19 @@ private:
 
     // RK workspace
     Dop853 rk_;
+    DopDense dop_dense_;
+    struct WEntry {
+        double h = -1.0;
+        std::vector<double> W;
+    };
+    std::array<WEntry, 64> wcache_;  // the collocation's thermal weights per step size
+    ColStep col_, col_prev_;  // the step being taken, and the last accepted one (its predictor)
+    bool col_prev_ok_ = false;
+    bool colloc_ = false;
+    double crtol_ = 1e-7, catol_ = 1e-9;  // the collocation step's tolerances (solver.colloc_rtol)
+    std::array<double, 16> cut_c_{};
+    std::vector<double> cut_s_;
+    const DenseOut* dn_ = nullptr;
     std::vector<double> y_, f0_, y1_, f1_, ye_, buf_;
     double h_ = 0.0;
     // Step at the start of a segment (right after an event): where the flux jumps (impacts with
@@ -240,6 +342,14 @@ void Driver::init() {
     if (!cf_) {
         const int n = 3 + nz_;
         rk_.resize(n);
+        dop_dense_.rk = &rk_;
+        dn_ = &dop_dense_;
+        colloc_ = cpl_->collocation();
+        if (colloc_) {
+            col_.resize(detail::lobatto(o_.colloc_nodes), n);
+            crtol_ = o_.colloc_rtol;
+            catol_ = 1e-2 * o_.colloc_rtol;
+        }
         for (auto* v : {&y_, &f0_, &y1_, &f1_, &ye_, &buf_}) v->assign(static_cast<std::size_t>(n), 0.0);
         bps_ = cpl_->breakpoints();
         for (double b : m_.h_U.breakpoints()) bps_.push_back(b);
@@ -624,6 +734,39 @@ Hit Driver::cf_rest(double tmax) {
 
 // ---- Runge–Kutta path ---------------------------------------------------------------------------
 
+void Driver::rhs_p(double t, const double* y, double* dy, double phiref, double p) const {
+    const double* z = y + 3;
+    double* dz = dy + 3;
+    const double phi = phiref + y[0];
+    const double v = y[1];
+    switch (mode_) {
+        case Mode::Slip: {
+            double c0, c1;
+            fr_.linear_coeffs(br_, c0, c1);
+            const double ff = c0 + c1 * v;
+            const double sgn = (br_ == Branch::A || br_ == Branch::B) ? 1.0 : -1.0;
+            const double slip = sgn * (m_.omega1 - v);
+            dy[0] = v;
+            dy[1] = -w2_ * phi + ff * p;
+            dy[2] = p;
+            if (nz_) cpl_->rhs(t, z, sgn * ff * slip, p, slip, dz);
+            return;
+        }
+        case Mode::Stick:
+            dy[0] = m_.omega1;
+            dy[1] = 0.0;
+            dy[2] = p;
+            if (nz_) cpl_->rhs(t, z, 0.0, p, 0.0, dz);
+            return;
+        case Mode::Rest:
+            dy[0] = 0.0;
+            dy[1] = 0.0;
+            dy[2] = p;
+            if (nz_) cpl_->rhs(t, z, fr_.Psi(0.0) * m_.omega1, p, m_.omega1, dz);
+            return;
+    }
+}
+
 void Driver::rhs(double t, const double* y, double* dy, double phiref) const {
     const double* z = y + 3;
     double* dz = dy + 3;
@@ -669,11 +812,11 @@ double Driver::next_breakpoint(double t) const {
     return it == bps_.end() ? kInf : *it;
 }
 
-void Driver::rk_record(double ta, double tb, double phiref, bool include_end) {
+void Driver::rk_record(double ta, double tb, double phiref, bool include_end, const std::vector<double>* sub) {
     // Grid outputs on (ta, tb] and extrema sampled at the sub-sample points.
     double* b = buf_.data();
     auto state_at = [&](double t, double& phi, double& v, double& p, double& th) {
-        rk_.dense_all(t, b);
+        dn_->all_off(t - dn_->t0(), b);
         phi = phiref + b[0];
         v = b[1];
         const double g = g_of_mode(v);
@@ -685,6 +828,55 @@ void Driver::rk_record(double ta, double tb, double phiref, bool include_end) {
         state_at(grid_[gi_], phi, v, p, th);
         record(grid_[gi_], phi, v, p, th, cpl_->wear(b + 3));
         ++gi_;
+    }
+    if (sub) {
+        // Extrema at the nodes, and where a node beats the running maximum from inside the step, at
+        // the vertex of the parabola through it and its neighbours (twice): p and θ are smooth
+        // within a step, so the sampled maximum is then exact to ~(h/7)^6 instead of ~(h/7)^2.
+        const std::size_t m = sub->size();
+        double ts[16], ps[16], ths[16];
+        const std::size_t mm = std::min<std::size_t>(m, 16);
+        ts[0] = ta;
+        state_at(ta, phi, v, ps[0], ths[0]);
+        for (std::size_t j = 1; j < mm; ++j) {
+            ts[j] = j + 1 == m ? tb : ta + (tb - ta) * (*sub)[j];
+            state_at(ts[j], phi, v, ps[j], ths[j]);
+        }
+        auto refine = [&](const double* y, bool theta) {
+            std::size_t k = 0;
+            for (std::size_t j = 1; j < mm; ++j)
+                if (y[j] > y[k]) k = j;
+            double best = y[k];
+            if (k > 0 && k + 1 < mm && best >= (theta ? theta_max_ : p_max_)) {
+                double x0 = ts[k - 1], x1 = ts[k], x2 = ts[k + 1], f0 = y[k - 1], f1 = y[k], f2 = y[k + 1];
+                for (int it = 0; it < 2; ++it) {
+                    const double d1 = (f1 - f0) / (x1 - x0), d2 = (f2 - f1) / (x2 - x1), c = (d2 - d1) / (x2 - x0);
+                    if (!(c < 0.0)) break;
+                    const double xv = std::clamp(0.5 * (x0 + x1) - d1 / (2.0 * c), x0, x2);
+                    if (xv == x1) break;
+                    double pv, tv;
+                    state_at(xv, phi, v, pv, tv);
+                    const double fv = theta ? tv : pv;
+                    best = std::max(best, fv);
+                    // keep the three points around the larger of x1, xv
+                    if (fv >= f1) {
+                        if (xv < x1) { x2 = x1; f2 = f1; } else { x0 = x1; f0 = f1; }
+                        x1 = xv;
+                        f1 = fv;
+                    } else if (xv < x1) {
+                        x0 = xv;
+                        f0 = fv;
+                    } else {
+                        x2 = xv;
+                        f2 = fv;
+                    }
+                }
+            }
+            return best;
+        };
+        const double pb = refine(ps, false), tb_ = refine(ths, true);
+        sample_extrema(pb, tb_);
+        return;
     }
     for (int j = 1; j <= kSub; ++j) {
         const double t = ta + (tb - ta) * j / kSub;
@@ -756,7 +948,7 @@ Hit Driver::rk_find_event(double ta, double tb, double phiref, double& te) {
         out.clear();
         auto f = [&](double t) {
             double d;
-            const double v = rk_.dense_off(1, t, &d);
+            const double v = dn_->off(1, t, &d);
             return derivative ? d : v;
         };
         double l = ts[0], fl = f(l);
@@ -777,7 +969,7 @@ Hit Driver::rk_find_event(double ta, double tb, double phiref, double& te) {
     };
 
     auto contact_g = [&](double t) {
-        rk_.dense_all_off(t, b);
+        dn_->all_off(t, b);
         const double e = cpl_->contact(ta + t, b + 3, g_of_mode(b[1]));
         return open_ ? e : -e;  // closed: event when e ≤ 0; open: when e ≥ 0
     };
@@ -789,7 +981,7 @@ Hit Driver::rk_find_event(double ta, double tb, double phiref, double& te) {
         double hmin = std::min(m_.h_U(ta), m_.h_U(tb));
         for (double bp : m_.h_U.breakpoints())
             if (bp > ta && bp < tb) hmin = std::min(hmin, m_.h_U(bp));
-        rk_.dense_all_off(H, b);
+        dn_->all_off(H, b);
         if (hmin - cpl_->wear(b + 3) > 1e-9) contact_varies = false;
     }
 
@@ -797,30 +989,30 @@ Hit Driver::rk_find_event(double ta, double tb, double phiref, double& te) {
         zeros(false, zv_);
         zeros(true, za_);
         if (pr_.effects.impacts) {
-            scan([&](double t) { return (phiref - 1.0) + rk_.dense_off(0, t); }, zv_, HitKind::StopPlus, 0, 0);
-            scan([&](double t) { return (-1.0 - phiref) - rk_.dense_off(0, t); }, zv_, HitKind::StopMinus, 0, 0);
+            scan([&](double t) { return (phiref - 1.0) + dn_->off(0, t); }, zv_, HitKind::StopPlus, 0, 0);
+            scan([&](double t) { return (-1.0 - phiref) - dn_->off(0, t); }, zv_, HitKind::StopMinus, 0, 0);
         }
         Level lv[2];
         const int nl = branch_levels(lv);
         for (int i = 0; i < nl; ++i) {
             const double lev = lv[i].level;
             const int d = lv[i].dir;
-            scan([&](double t) { return d * (rk_.dense_off(1, t) - lev); }, za_, HitKind::Level, lev, d);
+            scan([&](double t) { return d * (dn_->off(1, t) - lev); }, za_, HitKind::Level, lev, d);
         }
         if (contact_varies) scan(contact_g, {}, open_ ? HitKind::ContactClose : HitKind::ContactOpen, 0, 0);
         // turning points (maxima of φ) before the event, for the classifier
         for (double zt : zv_) {
             double d;
-            rk_.dense_off(1, zt, &d);
-            if (zt < te && zt > 0.0 && d < 0.0) marks_.push_back({ta + zt, 'm', phiref + rk_.dense_off(0, zt)});
+            dn_->off(1, zt, &d);
+            if (zt < te && zt > 0.0 && d < 0.0) marks_.push_back({ta + zt, 'm', phiref + dn_->off(0, zt)});
         }
     } else if (mode_ == Mode::Stick) {
         if (pr_.effects.impacts)
-            scan([&](double t) { return (phiref - 1.0) + rk_.dense_off(0, t); }, {}, HitKind::StopPlus, 0, 0);
+            scan([&](double t) { return (phiref - 1.0) + dn_->off(0, t); }, {}, HitKind::StopPlus, 0, 0);
         if (!open_)
             scan(
                 [&](double t) {
-                    rk_.dense_all_off(t, b);
+                    dn_->all_off(t, b);
                     const double p = cpl_->contact(ta + t, b + 3, 0.0);
                     return std::fabs(w2_ * (phiref + b[0])) - m_.static_capacity() * std::max(p, 0.0);
                 },
@@ -830,7 +1022,7 @@ Hit Driver::rk_find_event(double ta, double tb, double phiref, double& te) {
         if (!open_)
             scan(
                 [&](double t) {
-                    rk_.dense_all_off(t, b);
+                    dn_->all_off(t, b);
                     const double g = fr_.Psi(0.0) * m_.omega1;
                     const double p = cpl_->contact(ta + t, b + 3, g);
                     return w2_ - fr_.Psi(0.0) * std::max(p, 0.0);
@@ -842,6 +1034,8 @@ Hit Driver::rk_find_event(double ta, double tb, double phiref, double& te) {
 }
 
 Hit Driver::rk_advance(double tmax, bool events_on) {
+    if (colloc_) return col_advance(tmax, events_on);
+    dn_ = &dop_dense_;
     const double phiref = phi_;
     const int n = 3 + nz_;
     y_[0] = 0.0;
@@ -1011,6 +1205,326 @@ Hit Driver::rk_advance(double tmax, bool events_on) {
             return {};
         }
         if (last) f(t, y_.data(), f0_.data());  // a breakpoint: the right-hand side has a kink here
+    }
+}
+
+// ---- collocation path ---------------------------------------------------------------------------
+//
+// With the heat coupling's collocation step (solver.heat_step = "collocation") every heat state is
+// outside the ODE. On a step [t, t + h] the unknowns are the states y_i and pressures p_i at the n
+// Gauss–Lobatto nodes t_i = t + σ_i·h (colloc.hpp). The flux Q̂ on the step is the interpolant
+// through Q_k = g(v_k)·p_k, and the contact expression at t_i is affine in the Q_k with weights from
+// the kernel's exact response to the Lagrange basis (Coupling::thermal_affine):
+//     p_i = h_U(t_i) − u^w_i + free_i + Σ_k W_ik·Q_k,     y_i = y0 + h·Σ_k A_ik·f(t_k, y_k, p_k).
+// A fixed-point iteration solves both: the mechanics is non-stiff (the φ–v coupling ω0² is
+// small) and the thermal feedback W·g is ≪ 1, so it contracts fast. No RK stage ever needs an
+// in-step model of the fast modes: the modes see the same polynomial flux that the step's p was
+// solved with, and accept_step advances them exactly with it. The error estimate is the
+// difference to the interpolatory quadrature without node n − 2 (order n − 1 against 2n − 2 at
+// the nodes), a conservative measure that also sees a flux the polynomial cannot represent
+// (the τ^{3/2} term of p right after an impact).
+
+bool Driver::col_step(double t, const double* y0, const double* f0, double Q0, double h, double phiref,
+                      double& err) {
+    ColStep& C = col_;
+    const detail::LobattoTable& T = *C.T;
+    const int n = C.n, nc = C.nc, deg = n - 1;
+    C.ta = t;
+    C.h = h;
+    for (int c = 0; c < nc; ++c) C.y0[static_cast<std::size_t>(c)] = y0[c];
+    // W depends on h alone: cached per step size (the ladder's sizes recur)
+    WEntry& we = wcache_[static_cast<std::size_t>((std::hash<double>{}(h) * 0x9E3779B97F4A7C15ull) >> 58)];
+    const bool w_hit = we.h == h && we.W.size() == C.W.size();
+    for (int i = 1; i < n; ++i) {
+        const double d = T.sigma[static_cast<std::size_t>(i)] * h;
+        C.free[static_cast<std::size_t>(i)] = cpl_->thermal_affine(d, h, deg, w_hit ? nullptr : C.coef.data()) + m_.h_U(t + d);
+        if (w_hit) continue;
+        for (int k = 0; k < n; ++k) {
+            double a = 0.0;
+            for (int m = 0; m <= deg; ++m) a += C.coef[static_cast<std::size_t>(m)] * T.L[static_cast<std::size_t>(k * n + m)];
+            C.W[static_cast<std::size_t>(i * n + k)] = a;
+        }
+    }
+    if (w_hit) {
+        C.W = we.W;
+    } else {
+        we.h = h;
+        we.W = C.W;
+    }
+    // Start: the previous step's polynomials continued (a step of the same segment, at most 3× as
+    // long: ~2 iterations fewer), else the Euler predictor with the start flux at every node.
+    const bool extrap = col_prev_ok_ && h <= 3.0 * col_prev_.h && t == col_prev_.ta + col_prev_.h;
+    for (int i = 0; i < n; ++i) {
+        const double d = T.sigma[static_cast<std::size_t>(i)] * h;
+        if (extrap && i > 0) {
+            const double dd = t + d - col_prev_.ta;
+            for (int c = 0; c < nc; ++c) C.Y[static_cast<std::size_t>(i * nc + c)] = col_prev_.off(c, dd, nullptr);
+            C.Q[static_cast<std::size_t>(i)] = col_prev_.flux(t + d);
+        } else {
+            for (int c = 0; c < nc; ++c) C.Y[static_cast<std::size_t>(i * nc + c)] = y0[c] + d * f0[c];
+            C.Q[static_cast<std::size_t>(i)] = Q0;
+        }
+    }
+    for (int c = 0; c < nc; ++c) C.F[static_cast<std::size_t>(c)] = f0[c];
+    C.Q[0] = Q0;
+    const double qs = catol_ + crtol_ * std::fabs(Q0);
+    long& ev = R_.work.rhs_evals;
+    constexpr int kMaxIter = 60;
+    bool converged = false;
+    double dprev = kInf;
+    // The mode and branch are fixed on a step: the right-hand side inline (rhs_p's cases).
+    double c0 = 0.0, c1 = 0.0, sg = 1.0;
+    if (mode_ == Mode::Slip) {
+        fr_.linear_coeffs(br_, c0, c1);
+        sg = (br_ == Branch::A || br_ == Branch::B) ? 1.0 : -1.0;
+    }
+    const double g_rest = fr_.Psi(0.0) * m_.omega1, w1 = m_.omega1;
+    double inv[16];  // 1/(atol + rtol·|y_c|) at the step end of the last iterate
+    for (int it = 0; it < kMaxIter && !converged; ++it) {
+        double dq = 0.0;
+        for (int i = 1; i < n; ++i) {
+            const double* yi = C.Y.data() + static_cast<std::size_t>(i * nc);
+            double* fi = C.F.data() + static_cast<std::size_t>(i * nc);
+            const double* wi = C.W.data() + static_cast<std::size_t>(i * n);
+            double e = C.free[static_cast<std::size_t>(i)];
+            if (nz_) e -= cpl_->wear(yi + 3);
+            for (int k = 0; k < n; ++k) e += wi[k] * C.Q[static_cast<std::size_t>(k)];
+            const double p = open_ ? 0.0 : e;
+            C.P[static_cast<std::size_t>(i)] = p;
+            const double v = yi[1];
+            double g, slip;
+            switch (mode_) {
+                case Mode::Slip: {
+                    const double ff = c0 + c1 * v;
+                    g = ff * (w1 - v);
+                    slip = sg * (w1 - v);
+                    fi[0] = v;
+                    fi[1] = -w2_ * (phiref + yi[0]) + ff * p;
+                    break;
+                }
+                case Mode::Stick:
+                    g = 0.0;
+                    slip = 0.0;
+                    fi[0] = w1;
+                    fi[1] = 0.0;
+                    break;
+                default:  // rest at the stop
+                    g = g_rest;
+                    slip = w1;
+                    fi[0] = 0.0;
+                    fi[1] = 0.0;
+                    break;
+            }
+            fi[2] = p;
+            if (nz_) cpl_->rhs(t + T.sigma[static_cast<std::size_t>(i)] * h, yi + 3, g, p, slip, fi + 3);
+            const double q = open_ ? 0.0 : g * std::max(p, 0.0);
+            dq = std::max(dq, std::fabs(q - C.Q[static_cast<std::size_t>(i)]));
+            C.Q[static_cast<std::size_t>(i)] = q;
+        }
+        ev += n - 1;
+        double d = dq / (catol_ + crtol_ * std::fabs(C.Q[static_cast<std::size_t>(n - 1)]) + qs);
+        for (int c = 0; c < nc; ++c) inv[c] = 1.0 / (catol_ + crtol_ * std::fabs(C.Y[static_cast<std::size_t>((n - 1) * nc + c)]));
+        const double* Fp = C.F.data();
+        for (int i = 1; i < n; ++i) {
+            const double* Ai = T.A.data() + static_cast<std::size_t>(i * n);
+            double* yi = C.Y.data() + static_cast<std::size_t>(i * nc);
+            double acc[16] = {};
+            for (int k = 0; k < n; ++k) {
+                const double a = Ai[k];
+                const double* fk = Fp + k * nc;
+                for (int c = 0; c < nc; ++c) acc[c] += a * fk[c];
+            }
+            for (int c = 0; c < nc; ++c) {
+                const double yn = y0[c] + h * acc[c];
+                d = std::max(d, std::fabs(yn - yi[c]) * inv[c]);
+                yi[c] = yn;
+            }
+        }
+        if (!std::isfinite(d)) return false;
+        converged = d <= 1e-3 || (it > 4 && d >= dprev && d <= 1e-1);  // the iteration's round-off floor
+        if (it > 8 && d > 1e3 && d >= 0.5 * dprev) return false;          // not contracting: a smaller step
+        dprev = d;
+    }
+    if (!converged) return false;
+    // Embedded estimate (Hairer's RMS norm).
+    const double* y1 = C.y(n - 1);
+    double s2 = 0.0;
+    for (int c = 0; c < nc; ++c) {
+        double a = 0.0;
+        for (int k = 0; k < n; ++k) a += T.bhat[static_cast<std::size_t>(k)] * C.F[static_cast<std::size_t>(k * nc + c)];
+        const double yh = y0[c] + h * a;
+        const double sk = catol_ + crtol_ * std::max(std::fabs(y0[c]), std::fabs(y1[c]));
+        const double r = (y1[c] - yh) / sk;
+        s2 += r * r;
+    }
+    err = std::sqrt(s2 / nc);
+    C.build_dense();
+    return true;
+}
+
+Hit Driver::col_advance(double tmax, bool events_on) {
+    dn_ = &col_;
+    col_prev_ok_ = false;  // a new segment: the state jumped, or the right-hand side changed
+    const double phiref = phi_;
+    const int n = 3 + nz_, nodes = col_.n;
+    y_[0] = 0.0;
+    y_[1] = v_;
+    y_[2] = 0.0;
+    for (int i = 0; i < nz_; ++i) y_[static_cast<std::size_t>(3 + i)] = z_[static_cast<std::size_t>(i)];
+    double t = t_;
+    const double t_start = t_;
+    double Q0 = 0.0;
+    // p, Q and y' at a step start (the coupling's state is there: contact() is exact at t_cur_)
+    auto start = [&]() {
+        const double g = g_of_mode(y_[1]);
+        const double p = open_ ? 0.0 : cpl_->contact(t, y_.data() + 3, g);
+        Q0 = open_ ? 0.0 : g * std::max(p, 0.0);
+        rhs_p(t, y_.data(), f0_.data(), phiref, p);
+        ++R_.work.rhs_evals;
+    };
+    start();
+    const double hmax = std::min(o_.h_max, cpl_->max_step());
+    const double ladder = cpl_->step_ladder();
+    if (!(h_ > 0.0)) h_ = std::min(hmax, 1e-3);
+    if (h_evt_ > 0.0) h_ = std::min(h_, h_evt_);
+    bool rejected = false, first_try = true, first_rejected = false;
+    Hit hit;
+    auto commit = [&](double tn, const double* y) {
+        t_ = tn;
+        phi_ = phiref + y[0];
+        v_ = y[1];
+        int_p_ += y[2];
+        for (int i = 0; i < nz_; ++i) z_[static_cast<std::size_t>(i)] = y[3 + i];
+        if (mode_ == Mode::Stick) {
+            stick_time_ += tn - t_start;
+            v_ = m_.omega1;
+        } else if (mode_ == Mode::Rest) {
+            rest_time_ += tn - t_start;
+            phi_ = 1.0;
+            v_ = 0.0;
+        }
+    };
+    for (;;) {
+        if (R_.work.steps >= o_.max_steps) {
+            fail("step_cap: more than " + std::to_string(o_.max_steps) + " steps by tau = " + fmtd(t));
+            commit(t, y_.data());
+            return {};
+        }
+        const double tend = std::min(tmax, next_breakpoint(t));
+        double h = o_.fixed_step > 0.0 ? o_.fixed_step : std::min(h_, hmax);
+        if (ladder > 0.0 && o_.fixed_step <= 0.0) h = std::exp2(std::floor(std::log2(h) * ladder) / ladder);
+        bool last = false;
+        if (t + h >= tend || t + 1.01 * h > tend) {
+            h = tend - t;
+            last = true;
+        }
+        if (!(h > 0.0)) {
+            t = tend;
+            if (t >= tmax) {
+                commit(t, y_.data());
+                return {};
+            }
+            start();
+            continue;
+        }
+        double err = kInf;
+        const bool ok = col_step(t, y_.data(), f0_.data(), Q0, h, phiref, err);
+        if (ok && o_.fixed_step > 0.0 && std::isfinite(err)) err = 0.0;
+        if (!(ok && err <= 1.0)) {
+            ++R_.work.rejected_steps;
+            // The error of a too-long first step after a flux jump grows like h^{3/2} (the τ^{3/2}
+            // term), not h^n: shrink by that exponent, or the cascade takes ~10 rejections.
+            h_ = (ok && std::isfinite(err)) ? h * std::clamp(0.9 * std::pow(err, -1.0 / 1.5), 0.02, 0.9) : 0.25 * h;
+            rejected = true;
+            if (first_try) first_rejected = true;
+            first_try = false;
+            if (h_ < 1e-14 * std::max(1.0, std::fabs(t))) {
+                fail("step_size_underflow: h = " + fmtd(h_) + " at tau = " + fmtd(t));
+                commit(t, y_.data());
+                return {};
+            }
+            continue;
+        }
+        ++R_.work.steps;
+        // The first accepted step of a segment is the next segment's first try (most segments
+        // start at an impact, where the flux jumps).
+        if (t == t_start && t_start > 0.0) h_evt_ = first_rejected ? h : 1.5 * h;
+        first_try = false;
+        for (int i = 0; i < n; ++i) y1_[static_cast<std::size_t>(i)] = col_.y(nodes - 1)[i];
+        // The coupling answers in-step pressures and temperatures for this step's flux polynomial.
+        auto Qf = [&](double tau) { return col_.flux(tau); };
+        cpl_->set_step_flux(h, nodes - 1, col_.qc.data());
+        double se = kInf;
+        if (events_on) hit = rk_find_event(t, t + h, phiref, se);
+        if (failed_) {
+            commit(t, y_.data());
+            return {};
+        }
+        const double te = hit.kind != HitKind::None ? t + se : kInf;
+        const double tb = hit.kind != HitKind::None ? te : t + h;
+        const double* yb = y1_.data();
+        const std::vector<double>* subs = &col_.T->sigma;
+        if (hit.kind != HitKind::None) {
+            // The state at the event from the collocation polynomial (stage order n: its error is
+            // below the step's estimated local error, which is of order n − 1), and the step cut
+            // there: the heat states see the same flux polynomial on [t, te], re-expanded in
+            // (u − t)/se. Extrema are sampled at the nodes before the event (their kernel sums
+            // are the step's) and at the event.
+            col_.all_off(se, ye_.data());
+            yb = ye_.data();
+            if (se > 0.0) {
+                const double r = se / h;
+                double f = 1.0;
+                for (int m = 0; m < nodes; ++m, f *= r) cut_c_[static_cast<std::size_t>(m)] = col_.qc[static_cast<std::size_t>(m)] * f;
+                cpl_->set_step_flux(se, nodes - 1, cut_c_.data());
+                cut_s_.assign(1, 0.0);
+                for (int i = 1; i < nodes && col_.T->sigma[static_cast<std::size_t>(i)] * h < se; ++i)
+                    cut_s_.push_back(col_.T->sigma[static_cast<std::size_t>(i)] * h / se);
+                cut_s_.push_back(1.0);
+                subs = &cut_s_;
+            }
+        }
+        if (tb > t) {
+            rk_record(t, tb, phiref, true, subs);
+            cpl_->accept_step(t, tb, Qf, yb + 3);
+        }
+        for (int i = 0; i < n; ++i)
+            if (!std::isfinite(yb[i])) {
+                fail("non_finite: state component " + std::to_string(i) + " at tau = " + fmtd(tb));
+                commit(t, y_.data());
+                return {};
+            }
+        if (hit.kind != HitKind::None) {
+            commit(te, yb);
+            if (!last) h_ = h;
+            switch (hit.kind) {
+                case HitKind::StopPlus: phi_ = 1.0; break;
+                case HitKind::StopMinus: phi_ = -1.0; break;
+                case HitKind::Level: v_ = hit.level; break;
+                default: break;
+            }
+            return hit;
+        }
+        col_prev_ = col_;
+        col_prev_ok_ = !last;  // a breakpoint ends the step: the right-hand side may kink there
+        t = last ? tend : t + h;
+        std::swap(y_, y1_);
+        if (!last) {
+            double g = std::clamp(0.9 * std::pow(std::max(err, 1e-300), -1.0 / nodes), 0.2, rejected ? 1.0 : 4.0);
+            // After an event the solution has terms (τ − τ_s)^{k+1/2} (a flux jump at an impact, a kink
+            // at a friction kink), and the error of a step of length h at a distance a from the
+            // segment start τ_s depends on h/a, not on h: the controller acts on that ratio, so the
+            // step may also grow with the distance, (a + h)/a, at most 6× per step.
+            const double a = t - t_start;
+            if (!rejected && a > 0.0 && (a - h) > 0.0) g = std::min(6.0, g * a / (a - h) );
+            h_ = h * g;
+        }
+        rejected = false;
+        if (t >= tmax) {
+            commit(tmax, y_.data());
+            return {};
+        }
+        start();
     }
 }
 

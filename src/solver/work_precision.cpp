@@ -55,17 +55,26 @@ ErrorNorm compare(const SampleResult& a, const SampleResult& ref) {
 
 std::string knob_of(const std::string& m) {
     if (m == "rk") return "rtol";
+    if (m == "colloc") return "colloc_rtol";
     if (m == "modal-none" || m == "modal-quasistatic" || m == "modal-memory") return "modes";
     if (m == "pde") return "pde_points";
     if (m == "direct") return "direct_step";
     throw std::invalid_argument("work-precision: unknown method '" + m +
-                                "' (allowed: rk, modal-none, modal-quasistatic, modal-memory, pde, direct)");
+                                "' (allowed: colloc, rk, modal-none, modal-quasistatic, modal-memory, pde, direct)");
 }
 
 Problem with_setting(const Problem& base, const std::string& m, double v, double heat_rtol) {
     Problem p = base;
     auto& o = p.solver;
     (void)knob_of(m);
+    if (m == "colloc") {  // the collocation step (the default) at its tolerance
+        o.heat_step = HeatStep::Collocation;
+        o.colloc_rtol = v;
+        return p;
+    }
+    // Every other method on the DOP853 step: "rk" sweeps its tolerance, the heat knobs are swept at
+    // heat_rtol, where the time integration's own error is below theirs.
+    o.heat_step = HeatStep::RK;
     if (m == "rk") {
         o.rtol = v;
         o.atol = v * 1e-2;
@@ -89,12 +98,14 @@ Problem with_setting(const Problem& base, const std::string& m, double v, double
 
 std::vector<Sweep> default_sweeps(bool quick) {
     if (quick)
-        return {{"rk", {1e-5, 1e-7, 1e-9}},
+        return {{"colloc", {1e-5, 1e-6, 1e-7}},
+                {"rk", {1e-5, 1e-7, 1e-9}},
                 {"modal-quasistatic", {10, 20, 40}},
                 {"modal-memory", {5, 10, 20}},
                 {"pde", {8, 12, 16}},
                 {"direct", {0.1, 0.05, 0.025}}};
-    return {{"rk", {1e-4, 1e-5, 1e-6, 1e-7, 1e-8, 1e-9, 1e-10, 1e-11, 1e-12}},
+    return {{"colloc", {1e-4, 1e-5, 1e-6, 3e-7, 1e-7, 1e-8, 1e-9, 1e-10}},
+            {"rk", {1e-4, 1e-5, 1e-6, 1e-7, 1e-8, 1e-9, 1e-10, 1e-11, 1e-12}},
             {"modal-none", {10, 20, 40, 80, 160, 320}},
             {"modal-quasistatic", {10, 20, 40, 80, 160, 320}},
             {"modal-memory", {5, 10, 20, 40, 60, 120}},

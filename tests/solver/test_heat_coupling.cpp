@@ -158,6 +158,7 @@ TEST_CASE("heat coupling: modal and PDE agree to 1e-6 under a jumping flux", "[h
     model::Effects e;
     e.heat = true;
     SolverOptions o;
+    o.heat_step = HeatStep::RK;  // this file drives the RK step's coupling (the collocation step: test_colloc.cpp)
     const auto sl = fig3_like();
     const auto times = out_times();
     auto modal = make_heat_coupling(p, e, o);
@@ -184,6 +185,7 @@ TEST_CASE("heat coupling: the in-step treatment of fast modes matches an all-ODE
     model::Effects e;
     e.heat = true;
     SolverOptions o;
+    o.heat_step = HeatStep::RK;  // this file drives the RK step's coupling (the collocation step: test_colloc.cpp)
     const auto sl = fig3_like();
     const auto times = out_times();
     HeatCouplingKnobs ref_k;
@@ -217,6 +219,7 @@ TEST_CASE("heat coupling: steady flux gives the exact steady pressure p = h_U/(1
     model::Effects e;
     e.heat = true;
     SolverOptions o;
+    o.heat_step = HeatStep::RK;  // this file drives the RK step's coupling (the collocation step: test_colloc.cpp)
     Sliding sl;
     sl.breaks = {0.0};
     sl.g = {[](double) { return 2.5; }};
@@ -232,6 +235,7 @@ TEST_CASE("heat coupling: wear lowers p and theta and is non-decreasing", "[heat
     model::Effects e;
     e.heat = true;
     SolverOptions o;
+    o.heat_step = HeatStep::RK;  // this file drives the RK step's coupling (the collocation step: test_colloc.cpp)
     const auto sl = fig3_like();
     const auto times = out_times();
     auto c0 = make_heat_coupling(p, e, o);
@@ -257,6 +261,7 @@ TEST_CASE("heat coupling: options out of range are ConfigErrors naming the key",
     model::Effects e;
     e.heat = true;
     SolverOptions o;
+    o.heat_step = HeatStep::RK;  // this file drives the RK step's coupling (the collocation step: test_colloc.cpp)
     o.modes = 0;
     CHECK_THROWS_WITH(make_heat_coupling(p, e, o), Catch::Contains("solver.modes"));
     o = SolverOptions{};

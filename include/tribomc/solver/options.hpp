@@ -15,6 +15,10 @@ enum class MechanicsPath {
 };
 
 enum class HeatMethod { Modal, PDE, Direct };
+/// How the heat coupling is stepped with the mechanics: Gauss–Lobatto collocation of the coupled
+/// system with exact kernel weights (every heat state outside the ODE), or DOP853 with the slow
+/// modes as ODE states and an in-step flux model for the fast ones (heat_coupling.hpp).
+enum class HeatStep { Collocation, RK };
 enum class HeatTail { None, QuasiStatic, Memory };
 
 struct SolverOptions {
@@ -42,6 +46,11 @@ struct SolverOptions {
     /// step is kept ≤ heat_stability/λ_max of the RK states; Chebyshev points per step for the
     /// flux polynomial of the exact update; probe moments of the in-step flux model of the fast
     /// states; memory-tail resolution (shortest time after a flux jump) and quadrature.
+    /// The heat coupling's step (HeatStep) and the collocation step's knobs: Gauss–Lobatto nodes per
+    /// step and its relative tolerance (absolute: 1e-2 of it). rtol/atol above are DOP853's.
+    HeatStep heat_step = HeatStep::Collocation;
+    int colloc_nodes = 8;
+    double colloc_rtol = 1e-7;
     double heat_ode_rate = 3.0;
     double heat_stability = 3.0;
     int heat_flux_nodes = 8;

@@ -28,15 +28,15 @@ struct ErrorNorm {
 /// their kinds agree (and stops), the rest counts as unmatched.
 ErrorNorm compare(const SampleResult& a, const SampleResult& ref);
 
-/// One method and its accuracy knob. Methods: "rk" (knob rtol, atol = rtol/100, the heat at the
-/// base settings), "modal-none" | "modal-quasistatic" | "modal-memory" (knob modes),
+/// One method and its accuracy knob. Methods: "colloc" (the collocation step, knob colloc_rtol,
+/// the heat at the base settings), "rk" (the DOP853 step, knob rtol, atol = rtol/100), "modal-none" | "modal-quasistatic" | "modal-memory" (knob modes),
 /// "pde" (knob pde_points), "direct" (knob direct_step).
 struct Sweep {
     std::string method;
     std::vector<double> values;  // ordered from loose to tight
 };
 
-/// The knob name of a method ("rtol", "modes", "pde_points", "direct_step"); throws
+/// The knob name of a method ("colloc_rtol", "rtol", "modes", "pde_points", "direct_step"); throws
 /// std::invalid_argument for an unknown method.
 std::string knob_of(const std::string& method);
 /// `base` with the method's knob set to `value` (and the heat method/tail switched accordingly).
