@@ -67,12 +67,18 @@ void BM_Fig3_Modal_Modes(benchmark::State& st) {
     run(st, pr);
 }
 
-// The two heat-coupling steps at the rtol each needs for 1e-6 in p and θ (docs/work-precision.md).
+// The two heat-coupling steps at their defaults and other tolerances, without and with p and θ on the
+// 401-point grid of the scipy comparison (docs/work-precision.md).
 void BM_Fig3_Step(benchmark::State& st) {
     auto pr = fig3(true, 0.0, solver::HeatMethod::Modal);
     pr.solver.heat_step = st.range(0) ? solver::HeatStep::Collocation : solver::HeatStep::RK;
-    pr.solver.rtol = std::pow(10.0, -static_cast<double>(st.range(1)));
-    pr.solver.atol = pr.solver.rtol / 100.0;
+    // range(1): −log10 of the tolerance (DOP853's rtol, atol = rtol/100), 0: the defaults
+    if (st.range(1)) {
+        const double tol = std::pow(10.0, -static_cast<double>(st.range(1)));
+        pr.solver.rtol = tol;
+        pr.solver.atol = tol / 100.0;
+        pr.solver.colloc_rtol = tol;
+    }
     if (st.range(2)) {  // p and θ(1, ·) on the 401-point grid of the scipy comparison
         pr.outputs.grid_start = 0.0;
         pr.outputs.grid_stop = 40.0;
@@ -84,7 +90,7 @@ void BM_Fig3_Step(benchmark::State& st) {
 
 }  // namespace
 
-BENCHMARK(BM_Fig3_Step)->ArgNames({"colloc", "rtol_exp", "grid"})->Args({0, 10, 0})->Args({0, 9, 0})->Args({0, 9, 1})->Args({1, 10, 0})->Args({1, 8, 0})->Args({1, 7, 0})->Args({1, 7, 1})->Args({1, 6, 0})->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_Fig3_Step)->ArgNames({"colloc", "tol_exp", "grid"})->Args({0, 0, 0})->Args({0, 9, 0})->Args({0, 9, 1})->Args({1, 0, 0})->Args({1, 0, 1})->Args({1, 7, 0})->Args({1, 8, 0})->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Fig3_Modal)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Fig3_PDE)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Fig3_Modal_Wear)->Unit(benchmark::kMillisecond);

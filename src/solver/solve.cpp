@@ -1317,7 +1317,10 @@ bool Driver::col_step(double t, const double* y0, const double* f0, double Q0, d
             }
             fi[2] = p;
             if (nz_) cpl_->rhs(t + T.sigma[static_cast<std::size_t>(i)] * h, yi + 3, g, p, slip, fi + 3);
-            const double q = open_ ? 0.0 : g * std::max(p, 0.0);
+            // Unclamped, like the RK path's right-hand side: a contact that opens within the step is
+            // an event there, and the flux polynomial cut at it must be the smooth continuation (the
+            // kink of max(p, 0) beyond the event would spoil it on the part that is kept).
+            const double q = open_ ? 0.0 : g * p;
             dq = std::max(dq, std::fabs(q - C.Q[static_cast<std::size_t>(i)]));
             C.Q[static_cast<std::size_t>(i)] = q;
         }
@@ -1353,7 +1356,10 @@ bool Driver::col_step(double t, const double* y0, const double* f0, double Q0, d
         double a = 0.0;
         for (int k = 0; k < n; ++k) a += T.bhat[static_cast<std::size_t>(k)] * C.F[static_cast<std::size_t>(k * nc + c)];
         const double yh = y0[c] + h * a;
-        const double sk = catol_ + crtol_ * std::max(std::fabs(y0[c]), std::fabs(y1[c]));
+        // ∫p (component 2) accumulates over the segment: its error is measured against the step's
+        // own increment, i.e. relative to p itself (near a contact loss p → 0 and the event time
+        // error is δp/|ṗ|).
+        const double sk = catol_ + crtol_ * (c == 2 ? std::fabs(y1[c] - y0[c]) : std::max(std::fabs(y0[c]), std::fabs(y1[c])));
         const double r = (y1[c] - yh) / sk;
         s2 += r * r;
     }

@@ -1,6 +1,7 @@
 // Hard cases of the heated solver through solver::solve (issue 3 item 6). Each: status ok, finite
 // series, p ≥ 0, θ ≥ 0 (Q ≥ 0), u^w non-decreasing, and the modal and PDE methods agreeing to
-// ≤ 1e-6 (MODEL.md's norm) in p and θ(1,·) on the output grid at default settings.
+// ≤ 1e-6 (MODEL.md's norm) in p and θ(1,·) on the output grid at default settings, and the
+// collocation step (the default) agreeing with the DOP853 step to the same.
 // The 10^4 horizon is tagged [long].
 #include <catch2/catch.hpp>
 #include <cmath>
@@ -14,26 +15,38 @@ using namespace heat_cases;
 namespace {
 
 struct Pair {
-    solver::SampleResult modal, pde;
+    solver::SampleResult modal, pde, modal_rk;
 };
 
+// Modal and PDE at the default (collocation) step, and modal on the DOP853 step: the two heat
+// methods and the two integrators must agree.
 Pair both(solver::Problem pr, int pde_points = 48, double tol = 1e-6) {
     pr.solver.heat = solver::HeatMethod::Modal;
-    Pair r{solver::solve(pr), {}};
+    Pair r{solver::solve(pr), {}, {}};
+    auto rk = pr;
+    rk.solver.heat_step = solver::HeatStep::RK;
+    r.modal_rk = solver::solve(rk);
     pr.solver.heat = solver::HeatMethod::PDE;
     pr.solver.pde_points = pde_points;
     r.pde = solver::solve(pr);
-    INFO("modal: " << r.modal.reason << "; pde: " << r.pde.reason);
+    INFO("modal: " << r.modal.reason << "; pde: " << r.pde.reason << "; modal (DOP853 step): " << r.modal_rk.reason);
     REQUIRE(r.modal.ok());
     REQUIRE(r.pde.ok());
+    REQUIRE(r.modal_rk.ok());
     CHECK(invariants(r.modal) == "");
     CHECK(invariants(r.pde) == "");
+    CHECK(invariants(r.modal_rk) == "");
     const double ep = norm(r.modal.series.p, r.pde.series.p), et = norm(r.modal.series.theta, r.pde.series.theta);
-    INFO("p error " << ep << ", theta error " << et << ", steps " << r.modal.work.steps << " / " << r.pde.work.steps
-                    << ", events " << r.modal.events.size() << " / " << r.pde.events.size());
+    const double sp = norm(r.modal.series.p, r.modal_rk.series.p), st = norm(r.modal.series.theta, r.modal_rk.series.theta);
+    INFO("modal-PDE: p " << ep << ", theta " << et << "; collocation-DOP853: p " << sp << ", theta " << st << "; steps "
+                         << r.modal.work.steps << " / " << r.pde.work.steps << " / " << r.modal_rk.work.steps << ", events "
+                         << r.modal.events.size() << " / " << r.pde.events.size() << " / " << r.modal_rk.events.size());
     CHECK(ep <= tol);
     CHECK(et <= tol);
+    CHECK(sp <= tol);
+    CHECK(st <= tol);
     CHECK(r.modal.events.size() == r.pde.events.size());
+    CHECK(r.modal.events.size() == r.modal_rk.events.size());
     return r;
 }
 
