@@ -847,13 +847,15 @@ void Driver::rk_record(double ta, double tb, double phiref, bool include_end, co
             for (std::size_t j = 1; j < mm; ++j)
                 if (y[j] > y[k]) k = j;
             double best = y[k];
-            if (k > 0 && k + 1 < mm && best >= (theta ? theta_max_ : p_max_)) {
-                double x0 = ts[k - 1], x1 = ts[k], x2 = ts[k + 1], f0 = y[k - 1], f1 = y[k], f2 = y[k + 1];
-                for (int it = 0; it < 2; ++it) {
+            if (mm >= 3 && best >= (theta ? theta_max_ : p_max_)) {
+                // the three points around the best (at an end of the step: its two neighbours inside)
+                const std::size_t kc = std::clamp<std::size_t>(k, 1, mm - 2);
+                double x0 = ts[kc - 1], x1 = ts[kc], x2 = ts[kc + 1], f0 = y[kc - 1], f1 = y[kc], f2 = y[kc + 1];
+                for (int it = 0; it < 4; ++it) {
                     const double d1 = (f1 - f0) / (x1 - x0), d2 = (f2 - f1) / (x2 - x1), c = (d2 - d1) / (x2 - x0);
                     if (!(c < 0.0)) break;
                     const double xv = std::clamp(0.5 * (x0 + x1) - d1 / (2.0 * c), x0, x2);
-                    if (xv == x1) break;
+                    if (std::fabs(xv - x1) <= 1e-12 * (tb - ta) || xv == x0 || xv == x2) break;
                     double pv, tv;
                     state_at(xv, phi, v, pv, tv);
                     const double fv = theta ? tv : pv;
