@@ -422,10 +422,10 @@ def main():
             sets = ["model.gamma1=0.2", "effects.heat=true"] + sets
     sets = ["solver.horizon=40", "outputs.grid={start=0.0,stop=40.0,points=401}",
             'outputs.series=["p","theta","wear"]'] + sets
-    # The reference of the work-precision study: modal, memory tail, 400 modes, rtol 1e-12
-    # (agrees with the PDE method at 120 points to ~1e-8 in p, ~1e-9 in theta).
+    # The reference of the work-precision study: modal, memory tail, 400 modes, the DOP853 step at
+    # rtol 1e-12 (agrees with the PDE method at 120 points to ~1e-8 in p, ~1e-9 in theta).
     ref = run_cpp(a.tribomc, scene, sets + ["solver.heat=\"modal\"", "solver.modes=400", "solver.tail=\"memory\"",
-                                            "solver.rtol=1e-12", "solver.atol=1e-14"])
+                                            "solver.heat_step=\"rk\"", "solver.rtol=1e-12", "solver.atol=1e-14"])
     P = Params(ref["params"])
     grid = ref["series"]["tau"]
     T = grid[-1]

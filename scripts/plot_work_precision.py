@@ -18,7 +18,8 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
 STYLE = {
-    "rk": ("rtol (RK)", "tab:gray", "o"),
+    "colloc": ("colloc_rtol (collocation step)", "tab:cyan", "*"),
+    "rk": ("rtol (DOP853 step)", "tab:gray", "o"),
     "modal-none": ("modal, no tail (M)", "tab:red", "v"),
     "modal-quasistatic": ("modal, quasi-static tail (M)", "tab:orange", "^"),
     "modal-memory": ("modal, memory tail (M)", "tab:blue", "s"),

@@ -111,7 +111,7 @@ void run_wp(const WpArgs& a) {
     if (st.reference.ok()) {
         // θ within 1e-3 after each impact, default settings against the reference (issue 3 item 8).
         const auto pi = solver::post_impact_errors(
-            sc.problem, solver::with_setting(sc.problem, o.ref_method, o.ref_value, o.ref_rtol));
+            sc.problem, solver::reference_setting(sc.problem, o));
         const fs::path pcsv = fs::path(a.out) / "post_impact.csv";
         std::ofstream f(pcsv);
         f << "impact_tau,err_theta_within_1e-3,theta_ref_at_1e-3\n";

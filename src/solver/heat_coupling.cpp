@@ -294,6 +294,8 @@ public:
         max_step_ = lmax > 0.0 ? kn.stability / lmax : std::numeric_limits<double>::infinity();
         a_.assign(static_cast<std::size_t>(F_.n), 0.0);
         a_prev_ = a_;
+        sums_.resize(std::size_t{1} << sums_bits());
+        if (!colloc_) decays_.resize(256);
         for (auto* v : {&xs_, &rs_, &ps_}) v->setZero(F_.n);
         work_.assign(static_cast<std::size_t>(kMaxDeg + 3), 0.0);
         ns_ = static_cast<int>(slam_.size());
@@ -303,8 +305,10 @@ public:
         const std::size_t st = static_cast<std::size_t>(jpow_ + 1);
         Wp_.assign(kTerms * st, 0.0);
         Wt_.assign(kTerms * st, 0.0);
-        Ap_.assign(kTerms * st, 0.0);
-        At_.assign(kTerms * st, 0.0);
+        if (!colloc_) {  // the collocation step's free response uses the decays (KernelSums::elow)
+            Ap_.assign(kTerms * st, 0.0);
+            At_.assign(kTerms * st, 0.0);
+        }
         std::vector<double> lp(static_cast<std::size_t>(jpow_), 1.0);  // λ_J^i, one multiplication per row
         for (int i = 0; i < kTerms; ++i) {
             double a = 0.0, b = 0.0;
@@ -501,7 +505,7 @@ private:
         const double h = canonical_delta(h_in);
         std::uint64_t b;
         std::memcpy(&b, &h, sizeof b);
-        Prop& P = props_[static_cast<std::size_t>(((b >> 16) * 0x9E3779B97F4A7C15ull) >> 58)];
+        Prop& P = props_[static_cast<std::size_t>(((b >> 16) * 0x9E3779B97F4A7C15ull) >> 59)];
         if (P.h == h && P.deg == deg) return P;
         P.h = h;
         P.deg = deg;
@@ -558,7 +562,7 @@ private:
     double col_h_ = 0.0;
     int col_deg_ = 0;
     std::array<double, kMaxBk> col_c_{};
-    mutable std::vector<Prop> props_ = std::vector<Prop>(64);
+    mutable std::vector<Prop> props_ = std::vector<Prop>(32);
 
     bool in_post(double t) const { return has_post_ && t >= t_prev_ && t < t_cur_; }
 
@@ -710,7 +714,12 @@ private:
         std::vector<double> e;  // e^{−λ_jΔ}, j ∈ [j1, jdead)
         std::vector<double> elow;  // collocation: e^{−λ_jΔ}, j < j1 (the free response without power sums)
     };
-    static constexpr int kSumsBits = 10;  // 1024 slots: a sample meets ~500 distinct Δ (set-up cost: their zeroing)
+    // Slots of the kernel-sum cache: a sample meets a few hundred distinct Δ. Every slot is memory
+    // the sample touches for the first time (~10 µs per 4 kB page on the VMs measured), so the
+    // cache is sized to the collocation step's needs (512 slots: 19.7 M instructions on Figure 3
+    // against 21.6 M with 256 and 19.3 M with 1024, and 3.8 ms for a cold sample against 4.8 ms) and
+    // larger for the DOP853 step, whose stage offsets are many more.
+    int sums_bits() const { return colloc_ ? 9 : 11; }
     static double canonical_delta(double d) {
         std::uint64_t b;
         std::memcpy(&b, &d, sizeof b);
@@ -722,7 +731,7 @@ private:
         const double delta = canonical_delta(delta_in);
         std::uint64_t b;
         std::memcpy(&b, &delta, sizeof b);
-        const auto slot = static_cast<std::size_t>(((b >> 16) * 0x9E3779B97F4A7C15ull) >> (64 - kSumsBits));
+        const auto slot = static_cast<std::size_t>(((b >> 16) * 0x9E3779B97F4A7C15ull) >> (64 - sums_bits()));
         KernelSums& S = sums_[slot];
         if (S.delta == delta && S.deg == deg) return S;
         S.delta = delta;
@@ -914,8 +923,8 @@ private:
     mutable std::vector<double> Ap_, At_;
     mutable int pow_ok_ = 0;
     mutable Eigen::ArrayXd xs_, rs_, ps_;  // kernel_sums' work arrays over the fast modes
-    mutable std::vector<KernelSums> sums_ = std::vector<KernelSums>(std::size_t{1} << kSumsBits);
-    mutable std::vector<Decays> decays_ = std::vector<Decays>(256);
+    mutable std::vector<KernelSums> sums_;  // 2^sums_bits() slots (constructor)
+    mutable std::vector<Decays> decays_;  // the DOP853 step's output decays (256 slots)
 
     void ensure_pow(int J) const {
         for (; pow_ok_ < J; ++pow_ok_) {

@@ -72,14 +72,16 @@ Problem with_setting(const Problem& base, const std::string& m, double v, double
         o.colloc_rtol = v;
         return p;
     }
-    // Every other method on the DOP853 step: "rk" sweeps its tolerance, the heat knobs are swept at
-    // heat_rtol, where the time integration's own error is below theirs.
-    o.heat_step = HeatStep::RK;
-    if (m == "rk") {
+    if (m == "rk") {  // the DOP853 step at its tolerance
+        o.heat_step = HeatStep::RK;
         o.rtol = v;
         o.atol = v * 1e-2;
         return p;
     }
+    // The heat knobs on the default (collocation) step at heat_rtol, where the time integration's
+    // own error is below theirs (the direct method, which has no collocation step, on DOP853 at it).
+    o.heat_step = HeatStep::Collocation;
+    o.colloc_rtol = heat_rtol;
     o.rtol = heat_rtol;
     o.atol = heat_rtol * 1e-2;
     if (m == "pde") {
@@ -152,6 +154,13 @@ StudyRow measure(const Problem& pr, const SampleResult* ref, int repeats, Sample
 
 }  // namespace
 
+Problem reference_setting(const Problem& base, const StudyOptions& o) {
+    // On the DOP853 step at ref_rtol: an integrator independent of the default collocation step.
+    Problem p = with_setting(base, o.ref_method, o.ref_value, o.ref_rtol);
+    p.solver.heat_step = HeatStep::RK;
+    return p;
+}
+
 Study run_study(const Problem& base_in, const StudyOptions& o) {
     Problem base = base_in;
     base.effects.series = true;
@@ -166,7 +175,7 @@ Study run_study(const Problem& base_in, const StudyOptions& o) {
     };
     Study st;
     // Reference and its confirmation by the other method.
-    const Problem pref = with_setting(base, o.ref_method, o.ref_value, o.ref_rtol);
+    const Problem pref = reference_setting(base, o);
     StudyRow r = measure(pref, nullptr, 1, &st.reference);
     r.method = "reference";
     r.knob = o.ref_method + ":" + knob_of(o.ref_method);
@@ -175,7 +184,8 @@ Study run_study(const Problem& base_in, const StudyOptions& o) {
     say("reference " + o.ref_method + " " + fmt_g(o.ref_value) + ": " + fmt_g(r.wall_median) + " s" +
         (r.ok ? "" : " FAILED " + r.reason));
     if (!st.reference.ok()) return st;
-    const Problem pconf = with_setting(base, o.confirm_method, o.confirm_value, o.ref_rtol);
+    Problem pconf = with_setting(base, o.confirm_method, o.confirm_value, o.ref_rtol);
+    pconf.solver.heat_step = HeatStep::RK;
     StudyRow c = measure(pconf, &st.reference, 1, nullptr);
     c.method = "confirm";
     c.knob = o.confirm_method + ":" + knob_of(o.confirm_method);

@@ -36,6 +36,7 @@ struct Sweep {
     std::vector<double> values;  // ordered from loose to tight
 };
 
+/// The reference and the confirming run are on the DOP853 step (solver.heat_step = "rk").
 /// The knob name of a method ("colloc_rtol", "rtol", "modes", "pde_points", "direct_step"); throws
 /// std::invalid_argument for an unknown method.
 std::string knob_of(const std::string& method);
@@ -48,7 +49,9 @@ std::vector<Sweep> default_sweeps(bool quick = false);
 struct StudyOptions {
     std::vector<Sweep> sweeps = default_sweeps();
     int repeats = 3;           // runs per point; the wall time is their median
-    double heat_rtol = 1e-10;  // RK tolerance while a heat knob is swept (the base's default)
+    /// Tolerance while a heat knob is swept: colloc_rtol of the collocation step (rtol of the DOP853
+    /// step for the direct method, which has no collocation step).
+    double heat_rtol = 1e-10;
     /// Reference: method and knob value, at rtol ref_rtol (atol ref_rtol/100); and the
     /// confirming method, an independent discretisation at its tightest setting.
     /// Measured on the Figure 3 scene: modal-memory with 120..800 modes agree to ~1e-11, the PDE
@@ -61,6 +64,10 @@ struct StudyOptions {
     /// Called after each run with a one-line progress message (the library never prints).
     std::function<void(const std::string&)> progress;
 };
+
+/// The reference run's problem: `base` with the reference method and knob, on the DOP853 step at
+/// ref_rtol (independent of the default collocation step).
+Problem reference_setting(const Problem& base, const StudyOptions& o);
 
 struct StudyRow {
     std::string method, knob;  // "default", "reference", "confirm" for the special rows
