@@ -474,6 +474,11 @@ private:
     double col_eval(double delta, bool theta) const {
         // p and θ are asked at the same times (outputs): both from one pass, the second from the memo
         if (!(col_memo_ok_ && delta == col_memo_d_)) {
+            if (!sums_cached(delta, col_deg_)) {
+                // An offset no step node has (a grid output): evaluated directly, not cached.
+                col_direct(delta);
+                return theta ? col_memo_t_ : col_memo_p_;
+            }
             const KernelSums& S = kernel_sums(delta, col_deg_, theta);
             double vp = 0.0, vt = 0.0;
             free_response2(S, vp, vt);
@@ -493,6 +498,86 @@ private:
     }
     mutable bool col_memo_ok_ = false;
     mutable double col_memo_d_ = 0.0, col_memo_p_ = 0.0, col_memo_t_ = 0.0;
+    // p's and θ's thermal parts at Δ for the step's flux polynomial in one pass over the modes,
+    // without the per-power kernel sums: per mode the response u_j = e^{−λΔ}a_j + Δ·Σ_m ĉ_m·m!·φ_{m+1}
+    // (ĉ_m = c_m·(Δ/h)^m), then two dot products (the same quantities as kernel_sums +
+    // free_response2 + col_eval, with the same three regimes of λΔ).
+    void col_direct(double delta) const {
+        const int deg = col_deg_, n = F_.n;
+        std::array<double, kMaxBk> ch{};
+        const double x = delta / col_h_;
+        double r = 1.0, qsum = 0.0;
+        for (int m = 0; m <= deg; ++m, r *= x) {
+            ch[static_cast<std::size_t>(m)] = col_c_[static_cast<std::size_t>(m)] * r;
+            qsum += ch[static_cast<std::size_t>(m)];
+        }
+        double vp = qp_ * qsum, vt = qt_ * qsum;  // quasi-static feed-through of Q̂(Δ)
+        const int jdead = F_.first_at_least(kDead / delta);
+        const int j1 = std::min(jpow_, F_.first_at_least(1.0 / delta));
+        if (j1 > 0) {
+            // λΔ < 1: the polynomial part from the static prefix power sums, the decay directly
+            const std::size_t st = static_cast<std::size_t>(jpow_ + 1), J = static_cast<std::size_t>(j1);
+            double di = 1.0;
+            for (int i = 0; i < kTerms; ++i, di *= -delta) {
+                double f = 0.0;
+                for (int k = 0; k <= deg; ++k) f += ch[static_cast<std::size_t>(k)] * fact(k) * kInvFact[static_cast<std::size_t>(i + k + 1)];
+                f *= di * delta;
+                vp += f * Wp_[static_cast<std::size_t>(i) * st + J];
+                vt += f * Wt_[static_cast<std::size_t>(i) * st + J];
+            }
+            const Eigen::Map<const Eigen::ArrayXd> lam(F_.lam.data(), j1), av(a_.data(), j1), wp(F_.wp.data(), j1),
+                wt(F_.wt.data(), j1);
+            auto u = rs_.head(j1);
+            u = av * (-(lam * delta)).exp();
+            vp += (wp * u).sum();
+            vt += (wt * u).sum();
+        }
+        const int nm = jdead - j1;
+        if (nm > 0) {
+            // 1 ≤ λΔ < 40 (or the modes past the power sums): exponential and forward recurrence
+            const Eigen::Map<const Eigen::ArrayXd> lam(F_.lam.data() + j1, nm), av(a_.data() + j1, nm),
+                wp(F_.wp.data() + j1, nm), wt(F_.wt.data() + j1, nm);
+            auto xx = xs_.head(nm);
+            auto ph = ps_.head(nm);
+            auto u = rs_.head(nm);
+            xx = (lam * delta).inverse();  // 1/x
+            u = (-(lam * delta)).exp();
+            ph = (1.0 - u) * xx;  // φ1
+            u *= av;
+            u += (delta * ch[0]) * ph;
+            for (int m = 1; m <= deg; ++m) {
+                ph = (kInvFact[static_cast<std::size_t>(m)] - ph) * xx;  // φ_{m+1}
+                u += (delta * fact(m) * ch[static_cast<std::size_t>(m)]) * ph;
+            }
+            vp += (wp * u).sum();
+            vt += (wt * u).sum();
+        }
+        if (jdead < n) {
+            // λΔ ≥ 40: k!·φ_{k+1}(−x) = Σ_{i≤k} (−1)^{k−i}(k!/i!)x^{i−k−1}, summed with Ŝ_m
+            const double lJ = F_.lam[static_cast<std::size_t>(jdead)], rr = 1.0 / (lJ * delta);
+            double rm = 1.0;
+            std::array<double, kMaxBk + 1> rSp{}, rSt{};
+            for (int m = 1; m <= deg + 1; ++m) {
+                rm *= rr;
+                rSp[static_cast<std::size_t>(m)] = rm * F_.sp(m, jdead);
+                rSt[static_cast<std::size_t>(m)] = rm * F_.st(m, jdead);
+            }
+            for (int k = 0; k <= deg; ++k) {
+                double sp = 0.0, stt = 0.0;
+                for (int i = 0; i <= k; ++i) {
+                    const double f = ((k - i) % 2 ? -1.0 : 1.0) * fact(k) * kInvFact[static_cast<std::size_t>(i)];
+                    sp += f * rSp[static_cast<std::size_t>(k + 1 - i)];
+                    stt += f * rSt[static_cast<std::size_t>(k + 1 - i)];
+                }
+                vp += delta * ch[static_cast<std::size_t>(k)] * sp;
+                vt += delta * ch[static_cast<std::size_t>(k)] * stt;
+            }
+        }
+        col_memo_ok_ = true;
+        col_memo_d_ = delta;
+        col_memo_p_ = vp;
+        col_memo_t_ = vt;
+    }
     // Per-mode propagator over a step h for the monomial flux basis: a_j(h) = e_j·a_j(0) +
     // Σ_m M[m·n + j]·c_m with M = h·m!·φ_{m+1}(−λ_j h) (column m over the modes); cached per
     // canonical h (steps come from the ladder, so most steps find theirs).
@@ -726,6 +811,13 @@ private:
         b = (b + (std::uint64_t{1} << 15)) & ~((std::uint64_t{1} << 16) - 1);
         std::memcpy(&d, &b, sizeof b);
         return d;
+    }
+    bool sums_cached(double delta_in, int deg) const {
+        const double delta = canonical_delta(delta_in);
+        std::uint64_t b;
+        std::memcpy(&b, &delta, sizeof b);
+        const KernelSums& S = sums_[static_cast<std::size_t>(((b >> 16) * 0x9E3779B97F4A7C15ull) >> (64 - sums_bits()))];
+        return S.delta == delta && S.deg == deg;
     }
     const KernelSums& kernel_sums(double delta_in, int deg, bool /*theta: both are kept*/) const {
         const double delta = canonical_delta(delta_in);
