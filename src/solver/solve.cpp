@@ -197,6 +197,17 @@ private:
 
     // ---- Runge–Kutta path ----
     Hit rk_advance(double tmax, bool events_on = true);
+    /// The state at tn of a segment that started at t_start (Δφ relative to phiref), and the
+    /// stick and rest time it added.
+    void commit_segment(double tn, const double* y, double phiref, double t_start);
+    /// The next step from t: the controller's h_ (within hmax, rounded down to the coupling's
+    /// ladder, or the fixed step), cut at tend = the next breakpoint or tmax (last = true then).
+    double propose_step(double t, double tmax, double hmax, double ladder, double& tend, bool& last) const;
+    /// After the step from t whose state at tb is yb: fails the sample on a non-finite state; at an
+    /// event commits the state at te, puts φ or v exactly on the event's value and keeps the step
+    /// size. True when the advance ends here (failed_ tells which).
+    bool end_of_step(const Hit& hit, double t, double tb, double te, const double* yb, int n, double phiref,
+                     double t_start, bool last, double h);
     void rhs(double t, const double* y, double* dy, double phiref) const;
     /// The right-hand side with the pressure given (p already clamped in the open contact).
     void rhs_p(double t, const double* y, double* dy, double phiref, double p) const;
@@ -1035,6 +1046,54 @@ Hit Driver::rk_find_event(double ta, double tb, double phiref, double& te) {
     return hit;
 }
 
+void Driver::commit_segment(double tn, const double* y, double phiref, double t_start) {
+    t_ = tn;
+    phi_ = phiref + y[0];
+    v_ = y[1];
+    int_p_ += y[2];
+    for (int i = 0; i < nz_; ++i) z_[static_cast<std::size_t>(i)] = y[3 + i];
+    if (mode_ == Mode::Stick) {
+        stick_time_ += tn - t_start;
+        v_ = m_.omega1;
+    } else if (mode_ == Mode::Rest) {
+        rest_time_ += tn - t_start;
+        phi_ = 1.0;
+        v_ = 0.0;
+    }
+}
+
+bool Driver::end_of_step(const Hit& hit, double t, double tb, double te, const double* yb, int n, double phiref,
+                         double t_start, bool last, double h) {
+    for (int i = 0; i < n; ++i)
+        if (!std::isfinite(yb[i])) {
+            fail("non_finite: state component " + std::to_string(i) + " at tau = " + fmtd(tb));
+            commit_segment(t, y_.data(), phiref, t_start);
+            return true;
+        }
+    if (hit.kind == HitKind::None) return false;
+    commit_segment(te, yb, phiref, t_start);
+    if (!last) h_ = h;
+    switch (hit.kind) {
+        case HitKind::StopPlus: phi_ = 1.0; break;
+        case HitKind::StopMinus: phi_ = -1.0; break;
+        case HitKind::Level: v_ = hit.level; break;
+        default: break;
+    }
+    return true;
+}
+
+double Driver::propose_step(double t, double tmax, double hmax, double ladder, double& tend, bool& last) const {
+    tend = std::min(tmax, next_breakpoint(t));
+    double h = o_.fixed_step > 0.0 ? o_.fixed_step : std::min(h_, hmax);
+    if (ladder > 0.0 && o_.fixed_step <= 0.0) h = std::exp2(std::floor(std::log2(h) * ladder) / ladder);
+    last = false;
+    if (t + h >= tend || t + 1.01 * h > tend) {  // the step ends at tend (a breakpoint or tmax)
+        h = tend - t;
+        last = true;
+    }
+    return h;
+}
+
 Hit Driver::rk_advance(double tmax, bool events_on) {
     if (colloc_) return col_advance(tmax, events_on);
     dn_ = &dop_dense_;
@@ -1058,35 +1117,16 @@ Hit Driver::rk_advance(double tmax, bool events_on) {
     const double t_start = t_;
     bool rejected = false;
     Hit hit;
-    auto commit = [&](double tn, const double* y) {
-        t_ = tn;
-        phi_ = phiref + y[0];
-        v_ = y[1];
-        int_p_ += y[2];
-        for (int i = 0; i < nz_; ++i) z_[static_cast<std::size_t>(i)] = y[3 + i];
-        if (mode_ == Mode::Stick) {
-            stick_time_ += tn - t_start;
-            v_ = m_.omega1;
-        } else if (mode_ == Mode::Rest) {
-            rest_time_ += tn - t_start;
-            phi_ = 1.0;
-            v_ = 0.0;
-        }
-    };
+    auto commit = [&](double tn, const double* y) { commit_segment(tn, y, phiref, t_start); };
     for (;;) {
         if (R_.work.steps >= o_.max_steps) {
             fail("step_cap: more than " + std::to_string(o_.max_steps) + " steps by tau = " + fmtd(t));
             commit(t, y_.data());
             return {};
         }
-        const double tend = std::min(tmax, next_breakpoint(t));
-        double h = o_.fixed_step > 0.0 ? o_.fixed_step : std::min(h_, hmax);
-        if (ladder > 0.0 && o_.fixed_step <= 0.0) h = std::exp2(std::floor(std::log2(h) * ladder) / ladder);
-        bool last = false;
-        if (t + h >= tend || t + 1.01 * h > tend) {
-            h = tend - t;
-            last = true;
-        }
+        double tend;
+        bool last;
+        const double h = propose_step(t, tmax, hmax, ladder, tend, last);
         if (!(h > 0.0)) {  // already at tend
             t = tend;
             if (t >= tmax) {
@@ -1164,23 +1204,7 @@ Hit Driver::rk_advance(double tmax, bool events_on) {
         }
         // after accept_step: the coupling then knows the step's flux, so θ on the grid is exact
         rk_record(t, tb, phiref, true);
-        for (int i = 0; i < n; ++i)
-            if (!std::isfinite(yb[i])) {
-                fail("non_finite: state component " + std::to_string(i) + " at tau = " + fmtd(tb));
-                commit(t, y_.data());
-                return {};
-            }
-        if (hit.kind != HitKind::None) {
-            commit(te, yb);
-            if (!last) h_ = h;
-            switch (hit.kind) {
-                case HitKind::StopPlus: phi_ = 1.0; break;
-                case HitKind::StopMinus: phi_ = -1.0; break;
-                case HitKind::Level: v_ = hit.level; break;
-                default: break;
-            }
-            return hit;
-        }
+        if (end_of_step(hit, t, tb, te, yb, n, phiref, t_start, last, h)) return failed_ ? Hit{} : hit;
         t = last ? tend : t + h;
         std::swap(y_, y1_);
         std::swap(f0_, f1_);
@@ -1397,35 +1421,16 @@ Hit Driver::col_advance(double tmax, bool events_on) {
     if (h_evt_ > 0.0) h_ = std::min(h_, h_evt_);
     bool rejected = false, first_try = true, first_rejected = false;
     Hit hit;
-    auto commit = [&](double tn, const double* y) {
-        t_ = tn;
-        phi_ = phiref + y[0];
-        v_ = y[1];
-        int_p_ += y[2];
-        for (int i = 0; i < nz_; ++i) z_[static_cast<std::size_t>(i)] = y[3 + i];
-        if (mode_ == Mode::Stick) {
-            stick_time_ += tn - t_start;
-            v_ = m_.omega1;
-        } else if (mode_ == Mode::Rest) {
-            rest_time_ += tn - t_start;
-            phi_ = 1.0;
-            v_ = 0.0;
-        }
-    };
+    auto commit = [&](double tn, const double* y) { commit_segment(tn, y, phiref, t_start); };
     for (;;) {
         if (R_.work.steps >= o_.max_steps) {
             fail("step_cap: more than " + std::to_string(o_.max_steps) + " steps by tau = " + fmtd(t));
             commit(t, y_.data());
             return {};
         }
-        const double tend = std::min(tmax, next_breakpoint(t));
-        double h = o_.fixed_step > 0.0 ? o_.fixed_step : std::min(h_, hmax);
-        if (ladder > 0.0 && o_.fixed_step <= 0.0) h = std::exp2(std::floor(std::log2(h) * ladder) / ladder);
-        bool last = false;
-        if (t + h >= tend || t + 1.01 * h > tend) {
-            h = tend - t;
-            last = true;
-        }
+        double tend;
+        bool last;
+        const double h = propose_step(t, tmax, hmax, ladder, tend, last);
         if (!(h > 0.0)) {
             t = tend;
             if (t >= tmax) {
@@ -1496,23 +1501,7 @@ Hit Driver::col_advance(double tmax, bool events_on) {
             rk_record(t, tb, phiref, true, subs);
             cpl_->accept_step(t, tb, Qf, yb + 3);
         }
-        for (int i = 0; i < n; ++i)
-            if (!std::isfinite(yb[i])) {
-                fail("non_finite: state component " + std::to_string(i) + " at tau = " + fmtd(tb));
-                commit(t, y_.data());
-                return {};
-            }
-        if (hit.kind != HitKind::None) {
-            commit(te, yb);
-            if (!last) h_ = h;
-            switch (hit.kind) {
-                case HitKind::StopPlus: phi_ = 1.0; break;
-                case HitKind::StopMinus: phi_ = -1.0; break;
-                case HitKind::Level: v_ = hit.level; break;
-                default: break;
-            }
-            return hit;
-        }
+        if (end_of_step(hit, t, tb, te, yb, n, phiref, t_start, last, h)) return failed_ ? Hit{} : hit;
         col_prev_ = col_;
         col_prev_ok_ = !last;  // a breakpoint ends the step: the right-hand side may kink there
         t = last ? tend : t + h;
