@@ -352,8 +352,8 @@ const std::vector<Key<SolverOptions>>& solver_keys() {
                    "radial grid points of the PDE heat method"),
         choice_key<S, solver::HeatStep>("heat_step", [](S& o) -> solver::HeatStep& { return o.heat_step; },
                                         {{"collocation", solver::HeatStep::Collocation}, {"rk", solver::HeatStep::RK}},
-                                        "heat coupling step: Gauss-Lobatto collocation with exact kernel weights, or DOP853 "
-                                        "with an in-step flux model"),
+                                        "heat coupling step (modal, pde): Gauss-Lobatto collocation with exact kernel weights, "
+                                        "or DOP853 with an in-step flux model (direct: always DOP853)"),
         int_key<S>("colloc_nodes", [](S& o) -> int& { return o.colloc_nodes; }, 3, 12,
                    "Gauss-Lobatto nodes per collocation step (heat_step = \"collocation\")"),
         real_key<S>("colloc_rtol", [](S& o) -> double& { return o.colloc_rtol; }, Range{1e-13, 1e-2, false, false},
