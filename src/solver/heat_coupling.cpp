@@ -454,14 +454,14 @@ public:
 private:
     static constexpr int kMaxProbes = 4;
     static constexpr int kMaxBk = 13;  // kernel sums Bk_m, m ≤ 12 (collocation: nodes − 1 ≤ 11)
-    static constexpr int kTerms = 19;
+    static constexpr int kTerms = 19;  // Taylor terms for λΔ < 1: 1/19! ≈ 8e-18
     // Step sizes 2^(k/8): 8 rungs per octave (steps at most 9 % below what the error control
     // allows), so that kernel_sums' entries serve the stages of many steps.
     static constexpr double kLadder = 8.0;
     // The collocation step: 2 rungs per octave (its node weights, kernel sums and propagators are
     // cached per step size; fewer distinct sizes cost less than the ≤ 29 % shorter steps, measured
     // 14.7 M against 16.1 M instructions with 8 rungs on the Figure 3 scene).
-    static constexpr double kColLadder = 2.0;  // Taylor terms for λΔ < 1: 1/19! ≈ 8e-18
+    static constexpr double kColLadder = 2.0;
     // Probe i decays at rate (i + 1)·kProbeRate: bounded states (|y| ≤ max Q/ρ), distinct over a step.
     static constexpr double kProbeRate = 0.5;
 
@@ -552,25 +552,12 @@ private:
             vp += (wp * u).sum();
             vt += (wt * u).sum();
         }
-        if (jdead < n) {
-            // λΔ ≥ 40: k!·φ_{k+1}(−x) = Σ_{i≤k} (−1)^{k−i}(k!/i!)x^{i−k−1}, summed with Ŝ_m
-            const double lJ = F_.lam[static_cast<std::size_t>(jdead)], rr = 1.0 / (lJ * delta);
-            double rm = 1.0;
-            std::array<double, kMaxBk + 1> rSp{}, rSt{};
-            for (int m = 1; m <= deg + 1; ++m) {
-                rm *= rr;
-                rSp[static_cast<std::size_t>(m)] = rm * F_.sp(m, jdead);
-                rSt[static_cast<std::size_t>(m)] = rm * F_.st(m, jdead);
-            }
+        if (jdead < n) {  // λΔ ≥ 40
+            std::array<double, kMaxBk> sp{}, stt{};
+            dead_sums(jdead, delta, deg, sp, stt);
             for (int k = 0; k <= deg; ++k) {
-                double sp = 0.0, stt = 0.0;
-                for (int i = 0; i <= k; ++i) {
-                    const double f = ((k - i) % 2 ? -1.0 : 1.0) * fact(k) * kInvFact[static_cast<std::size_t>(i)];
-                    sp += f * rSp[static_cast<std::size_t>(k + 1 - i)];
-                    stt += f * rSt[static_cast<std::size_t>(k + 1 - i)];
-                }
-                vp += delta * ch[static_cast<std::size_t>(k)] * sp;
-                vt += delta * ch[static_cast<std::size_t>(k)] * stt;
+                vp += delta * ch[static_cast<std::size_t>(k)] * sp[static_cast<std::size_t>(k)];
+                vt += delta * ch[static_cast<std::size_t>(k)] * stt[static_cast<std::size_t>(k)];
             }
         }
         col_memo_ok_ = true;
@@ -812,19 +799,20 @@ private:
         std::memcpy(&d, &b, sizeof b);
         return d;
     }
-    bool sums_cached(double delta_in, int deg) const {
-        const double delta = canonical_delta(delta_in);
+    // The cache slot of a canonical Δ.
+    KernelSums& sums_slot(double delta) const {
         std::uint64_t b;
         std::memcpy(&b, &delta, sizeof b);
-        const KernelSums& S = sums_[static_cast<std::size_t>(((b >> 16) * 0x9E3779B97F4A7C15ull) >> (64 - sums_bits()))];
+        return sums_[static_cast<std::size_t>(((b >> 16) * 0x9E3779B97F4A7C15ull) >> (64 - sums_bits()))];
+    }
+    bool sums_cached(double delta_in, int deg) const {
+        const double delta = canonical_delta(delta_in);
+        const KernelSums& S = sums_slot(delta);
         return S.delta == delta && S.deg == deg;
     }
     const KernelSums& kernel_sums(double delta_in, int deg, bool /*theta: both are kept*/) const {
         const double delta = canonical_delta(delta_in);
-        std::uint64_t b;
-        std::memcpy(&b, &delta, sizeof b);
-        const auto slot = static_cast<std::size_t>(((b >> 16) * 0x9E3779B97F4A7C15ull) >> (64 - sums_bits()));
-        KernelSums& S = sums_[slot];
+        KernelSums& S = sums_slot(delta);
         if (S.delta == delta && S.deg == deg) return S;
         S.delta = delta;
         S.deg = deg;
@@ -887,27 +875,38 @@ private:
             }
         }
         if (S.jdead < F_.n) {
-            // e^{−x} ≈ 0: k!·φ_{k+1}(−x) = Σ_{i≤k} (−1)^{k−i}·(k!/i!)·x^{i−k−1}.
-            const double lJ = F_.lam[static_cast<std::size_t>(S.jdead)], r = 1.0 / (lJ * delta);
-            double rSp[kMaxBk + 1], rSt[kMaxBk + 1];  // r^m·Ŝ_m, m = 1..deg+1
-            double rm = 1.0;
-            for (int m = 1; m <= deg + 1; ++m) {
-                rm *= r;
-                rSp[m] = rm * F_.sp(m, S.jdead);
-                rSt[m] = rm * F_.st(m, S.jdead);
-            }
+            std::array<double, kMaxBk> sp{}, stt{};
+            dead_sums(S.jdead, delta, deg, sp, stt);
             for (int k = 0; k <= deg; ++k) {
-                double sp = 0.0, stt = 0.0;
-                for (int i = 0; i <= k; ++i) {
-                    const double f = ((k - i) % 2 ? -1.0 : 1.0) * fact(k) * kInvFact[static_cast<std::size_t>(i)];
-                    sp += f * rSp[k + 1 - i];
-                    stt += f * rSt[k + 1 - i];
-                }
-                S.Bp[static_cast<std::size_t>(k)] += sp;  // Σ w/(λΔ)^m = r^m·Ŝ_m
-                S.Bt[static_cast<std::size_t>(k)] += stt;
+                S.Bp[static_cast<std::size_t>(k)] += sp[static_cast<std::size_t>(k)];
+                S.Bt[static_cast<std::size_t>(k)] += stt[static_cast<std::size_t>(k)];
             }
         }
         return S;
+    }
+
+    // The modes j ≥ J with λΔ ≥ 40 (e^{−x} ≈ 0), whose k!·φ_{k+1}(−x) = Σ_{i≤k} (−1)^{k−i}·(k!/i!)·
+    // x^{i−k−1}: sp[k] = Σ_j wp_j·k!·φ_{k+1}(−λ_jΔ), st[k] the same with wt, k ≤ deg, from the
+    // suffix sums (Σ w/(λΔ)^m = r^m·Ŝ_m).
+    void dead_sums(int J, double delta, int deg, std::array<double, kMaxBk>& sp, std::array<double, kMaxBk>& st) const {
+        const double lJ = F_.lam[static_cast<std::size_t>(J)], r = 1.0 / (lJ * delta);
+        double rSp[kMaxBk + 1], rSt[kMaxBk + 1];  // r^m·Ŝ_m, m = 1..deg+1
+        double rm = 1.0;
+        for (int m = 1; m <= deg + 1; ++m) {
+            rm *= r;
+            rSp[m] = rm * F_.sp(m, J);
+            rSt[m] = rm * F_.st(m, J);
+        }
+        for (int k = 0; k <= deg; ++k) {
+            double a = 0.0, b = 0.0;
+            for (int i = 0; i <= k; ++i) {
+                const double f = ((k - i) % 2 ? -1.0 : 1.0) * fact(k) * kInvFact[static_cast<std::size_t>(i)];
+                a += f * rSp[k + 1 - i];
+                b += f * rSt[k + 1 - i];
+            }
+            sp[static_cast<std::size_t>(k)] = a;
+            st[static_cast<std::size_t>(k)] = b;
+        }
     }
 
     // free_response for p and θ in one pass.

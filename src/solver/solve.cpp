@@ -68,13 +68,13 @@ struct ColStep final : DenseOut {
     const detail::LobattoTable* T = nullptr;
     int n = 0, nc = 0;
     double ta = 0.0, h = 0.0;
-    std::vector<double> y0, Y, F, Yn, P, Q, G, Gi, free, W, coef, qc;  // Gi = G/(m+1)
+    std::vector<double> y0, Y, F, Q, G, Gi, free, W, coef, qc;  // Gi = G/(m+1)
     void resize(const detail::LobattoTable& tab, int ncomp) {
         T = &tab;
         n = tab.n;
         nc = ncomp;
-        for (auto* v : {&Y, &F, &Yn}) v->assign(static_cast<std::size_t>(n * nc), 0.0);
-        for (auto* v : {&P, &Q, &free, &coef, &qc}) v->assign(static_cast<std::size_t>(n), 0.0);
+        for (auto* v : {&Y, &F}) v->assign(static_cast<std::size_t>(n * nc), 0.0);
+        for (auto* v : {&Q, &free, &coef, &qc}) v->assign(static_cast<std::size_t>(n), 0.0);
         W.assign(static_cast<std::size_t>(n * n), 0.0);
         G.assign(static_cast<std::size_t>(n * nc), 0.0);
         Gi.assign(static_cast<std::size_t>(n * nc), 0.0);
@@ -1316,7 +1316,6 @@ bool Driver::col_step(double t, const double* y0, const double* f0, double Q0, d
             if (nz_) e -= cpl_->wear(yi + 3);
             for (int k = 0; k < n; ++k) e += wi[k] * C.Q[static_cast<std::size_t>(k)];
             const double p = open_ ? 0.0 : e;
-            C.P[static_cast<std::size_t>(i)] = p;
             const double v = yi[1];
             double g, slip;
             switch (mode_) {
