@@ -68,14 +68,13 @@ struct ColStep final : DenseOut {
     const detail::LobattoTable* T = nullptr;
     int n = 0, nc = 0;
     double ta = 0.0, h = 0.0;
-    std::vector<double> y0, Y, F, Q, G, Gi, free, W, coef, qc;  // Gi = G/(m+1)
+    std::vector<double> y0, Y, F, Q, G, Gi, free, coef, qc;  // Gi = G/(m+1)
     void resize(const detail::LobattoTable& tab, int ncomp) {
         T = &tab;
         n = tab.n;
         nc = ncomp;
         for (auto* v : {&Y, &F}) v->assign(static_cast<std::size_t>(n * nc), 0.0);
         for (auto* v : {&Q, &free, &coef, &qc}) v->assign(static_cast<std::size_t>(n), 0.0);
-        W.assign(static_cast<std::size_t>(n * n), 0.0);
         G.assign(static_cast<std::size_t>(n * nc), 0.0);
         Gi.assign(static_cast<std::size_t>(n * nc), 0.0);
         y0.assign(static_cast<std::size_t>(nc), 0.0);
@@ -779,43 +778,9 @@ void Driver::rhs_p(double t, const double* y, double* dy, double phiref, double 
 }
 
 void Driver::rhs(double t, const double* y, double* dy, double phiref) const {
-    const double* z = y + 3;
-    double* dz = dy + 3;
-    const double phi = phiref + y[0];
-    const double v = y[1];
-    switch (mode_) {
-        case Mode::Slip: {
-            double c0, c1;
-            fr_.linear_coeffs(br_, c0, c1);
-            const double ff = c0 + c1 * v;  // sgn(ω1 − v)·Ψ(v) on this branch
-            const double sgn = (br_ == Branch::A || br_ == Branch::B) ? 1.0 : -1.0;
-            const double slip = sgn * (m_.omega1 - v);
-            const double g = sgn * ff * slip;
-            const double p = open_ ? 0.0 : cpl_->contact(t, z, g);
-            dy[0] = v;
-            dy[1] = -w2_ * phi + ff * p;
-            dy[2] = p;
-            if (nz_) cpl_->rhs(t, z, g, p, slip, dz);
-            return;
-        }
-        case Mode::Stick: {
-            const double p = open_ ? 0.0 : cpl_->contact(t, z, 0.0);
-            dy[0] = m_.omega1;
-            dy[1] = 0.0;
-            dy[2] = p;
-            if (nz_) cpl_->rhs(t, z, 0.0, p, 0.0, dz);
-            return;
-        }
-        case Mode::Rest: {
-            const double g = fr_.Psi(0.0) * m_.omega1;
-            const double p = open_ ? 0.0 : cpl_->contact(t, z, g);
-            dy[0] = 0.0;
-            dy[1] = 0.0;
-            dy[2] = p;
-            if (nz_) cpl_->rhs(t, z, g, p, m_.omega1, dz);
-            return;
-        }
-    }
+    // g = Ψ(v)·|ω1 − v| of the mode (0 in stick) feeds the coupling's pressure; the rest is rhs_p.
+    const double p = open_ ? 0.0 : cpl_->contact(t, y + 3, g_of_mode(y[1]));
+    rhs_p(t, y, dy, phiref, p);
 }
 
 double Driver::next_breakpoint(double t) const {
@@ -1260,7 +1225,11 @@ bool Driver::col_step(double t, const double* y0, const double* f0, double Q0, d
     for (int c = 0; c < nc; ++c) C.y0[static_cast<std::size_t>(c)] = y0[c];
     // W depends on h alone: cached per step size (the ladder's sizes recur)
     WEntry& we = wcache_[static_cast<std::size_t>((std::hash<double>{}(h) * 0x9E3779B97F4A7C15ull) >> 58)];
-    const bool w_hit = we.h == h && we.W.size() == C.W.size();
+    const bool w_hit = we.h == h;
+    if (!w_hit) {
+        we.h = h;
+        we.W.assign(static_cast<std::size_t>(n * n), 0.0);
+    }
     for (int i = 1; i < n; ++i) {
         const double d = T.sigma[static_cast<std::size_t>(i)] * h;
         C.free[static_cast<std::size_t>(i)] = cpl_->thermal_affine(d, h, deg, w_hit ? nullptr : C.coef.data()) + m_.h_U(t + d);
@@ -1268,15 +1237,10 @@ bool Driver::col_step(double t, const double* y0, const double* f0, double Q0, d
         for (int k = 0; k < n; ++k) {
             double a = 0.0;
             for (int m = 0; m <= deg; ++m) a += C.coef[static_cast<std::size_t>(m)] * T.L[static_cast<std::size_t>(k * n + m)];
-            C.W[static_cast<std::size_t>(i * n + k)] = a;
+            we.W[static_cast<std::size_t>(i * n + k)] = a;
         }
     }
-    if (w_hit) {
-        C.W = we.W;
-    } else {
-        we.h = h;
-        we.W = C.W;
-    }
+    const double* W = we.W.data();
     // Start: the previous step's polynomials continued (a step of the same segment, at most 3× as
     // long: ~2 iterations fewer), else the Euler predictor with the start flux at every node.
     const bool extrap = col_prev_ok_ && h <= 3.0 * col_prev_.h && t == col_prev_.ta + col_prev_.h;
@@ -1298,7 +1262,8 @@ bool Driver::col_step(double t, const double* y0, const double* f0, double Q0, d
     constexpr int kMaxIter = 60;
     bool converged = false;
     double dprev = kInf;
-    // The mode and branch are fixed on a step: the right-hand side inline (rhs_p's cases).
+    // The mode and branch are fixed on a step: rhs_p's cases inline, with the branch coefficients
+    // hoisted out of the node loop (and g and the sliding speed kept for the fluxes).
     double c0 = 0.0, c1 = 0.0, sg = 1.0;
     if (mode_ == Mode::Slip) {
         fr_.linear_coeffs(br_, c0, c1);
@@ -1311,7 +1276,7 @@ bool Driver::col_step(double t, const double* y0, const double* f0, double Q0, d
         for (int i = 1; i < n; ++i) {
             const double* yi = C.Y.data() + static_cast<std::size_t>(i * nc);
             double* fi = C.F.data() + static_cast<std::size_t>(i * nc);
-            const double* wi = C.W.data() + static_cast<std::size_t>(i * n);
+            const double* wi = W + static_cast<std::size_t>(i * n);
             double e = C.free[static_cast<std::size_t>(i)];
             if (nz_) e -= cpl_->wear(yi + 3);
             for (int k = 0; k < n; ++k) e += wi[k] * C.Q[static_cast<std::size_t>(k)];
