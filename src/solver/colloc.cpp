@@ -80,6 +80,18 @@ LobattoTable::LobattoTable(int nodes) : n(nodes) {
             bhat[static_cast<std::size_t>(k)] = static_cast<double>(bh);
         }
     }
+    sigma2.resize(static_cast<std::size_t>(n));
+    w2.resize(static_cast<std::size_t>(n));
+    Asq.resize(static_cast<std::size_t>(n * n));
+    bhatsq.resize(static_cast<std::size_t>(n));
+    for (int k = 0; k < n; ++k) {
+        const long double sk = s[static_cast<std::size_t>(k)];
+        sigma2[static_cast<std::size_t>(k)] = static_cast<double>(sk * sk);
+        w2[static_cast<std::size_t>(k)] = static_cast<double>(2.0L * sk);
+        bhatsq[static_cast<std::size_t>(k)] = static_cast<double>(2.0L * sk * bhat[static_cast<std::size_t>(k)]);
+        for (int i = 0; i < n; ++i)
+            Asq[static_cast<std::size_t>(i * n + k)] = static_cast<double>(2.0L * sk * A[static_cast<std::size_t>(i * n + k)]);
+    }
 }
 
 const LobattoTable& lobatto(int nodes) {

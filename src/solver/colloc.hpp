@@ -17,6 +17,13 @@ struct LobattoTable {
     std::vector<double> A;      // A[i·n + k] = ∫_0^{σ_i} ℓ_k
     std::vector<double> b;      // b[k] = ∫_0^1 ℓ_k (the Lobatto weights; A's last row)
     std::vector<double> bhat;   // interpolatory weights without node n − 2: exact to degree n − 2
+    // The step in s = √((τ − τ_a)/h) (the first step after an event, where the solution has terms
+    // (τ − τ_a)^{k+1/2}): nodes at τ-fractions σ_i², and dy/ds = 2s·h·f, so the node weights are
+    // A·diag(2σ) and bhat·diag(2σ).
+    std::vector<double> sigma2;  // σ_i²
+    std::vector<double> w2;      // 2σ_k
+    std::vector<double> Asq;     // A[i·n + k]·2σ_k
+    std::vector<double> bhatsq;  // bhat[k]·2σ_k
     explicit LobattoTable(int nodes);
 };
 

@@ -52,12 +52,19 @@
 #include "tribomc/solver/heat.hpp"
 #include "tribomc/solver/heat_coupling.hpp"
 #include "tribomc/solver/heat_direct.hpp"
+#include "psi.hpp"
 
 namespace tribomc::solver {
 
 namespace {
 
 using heat::Kernel;
+using detail::kPsiAsym;
+using detail::kPsiMax;
+using detail::PsiTables;
+using detail::psi_columns;
+using detail::psi_mode;
+using detail::psi_tables;
 
 constexpr int kMaxDeg = 20;       // flux polynomials have at most 20 coefficients (flux_nodes ≤ 20)
 constexpr double kDead = 40.0;    // e^{−40} ≈ 4e-18: a transient with λΔ beyond this is gone
@@ -296,7 +303,7 @@ public:
         a_prev_ = a_;
         sums_.resize(std::size_t{1} << sums_bits());
         if (!colloc_) decays_.resize(256);
-        for (auto* v : {&xs_, &rs_, &ps_}) v->setZero(F_.n);
+        for (auto* v : {&xs_, &rs_, &ps_, &hs_, &es_, &us_}) v->setZero(F_.n);
         work_.assign(static_cast<std::size_t>(kMaxDeg + 3), 0.0);
         ns_ = static_cast<int>(slam_.size());
         // Prefix power sums for the modes with λΔ < 1 (see in_step); only over λ ≤ 1e15 so that
@@ -415,19 +422,19 @@ public:
 
     bool collocation() const override { return colloc_; }
 
-    double thermal_affine(double delta, double hs, int deg, double* coef) const override {
-        // Fast states at Δ: the free decay plus the exact response to Q̂(u) = Σ_m c_m·(u/hs)^m,
-        // ∫₀^Δ e^{−λ(Δ−u)}(u/hs)^m du = Δ·(Δ/hs)^m·m!·φ_{m+1}(−λΔ), summed over the modes (Bk_m);
+    double thermal_affine(double delta, double hs, int deg, double* coef, bool half) const override {
+        // Fast states at Δ: the free decay plus the exact response to Q̂(u) = Σ_m c_m·(u/hs)^{α_m},
+        // ∫₀^Δ e^{−λ(Δ−u)}(u/hs)^α du = Δ·(Δ/hs)^α·ψ_α(λΔ), summed over the modes (Bk_m);
         // the quasi-static tail adds qp·Q̂(Δ).
         if (deg >= kMaxBk) throw std::invalid_argument("thermal_affine: degree " + std::to_string(deg));
         double r = 1.0;
-        const double x = delta / hs;
+        const double x = half ? std::sqrt(delta / hs) : delta / hs;
         if (F_.n == 0 || !(delta > 0.0)) {
             if (coef)
                 for (int m = 0; m <= deg; ++m, r *= x) coef[m] = qp_ * r;
             return F_.n == 0 ? 0.0 : sum_p_;
         }
-        const KernelSums& S = kernel_sums(delta, deg, false);
+        const KernelSums& S = kernel_sums(delta, deg, half);
         if (coef)
             for (int m = 0; m <= deg; ++m, r *= x) coef[m] = (delta * S.Bp[static_cast<std::size_t>(m)] + qp_) * r;
         if (!colloc_) return free_response(S, false);
@@ -436,10 +443,11 @@ public:
         return fp;
     }
 
-    void set_step_flux(double h, int deg, const double* c) override {
+    void set_step_flux(double h, int deg, const double* c, bool half) override {
         if (deg >= kMaxBk) throw std::invalid_argument("set_step_flux: degree " + std::to_string(deg));
         col_h_ = h;
         col_deg_ = deg;
+        col_half_ = half;
         for (int m = 0; m <= deg; ++m) col_c_[static_cast<std::size_t>(m)] = c[m];
         col_set_ = true;
         col_memo_ok_ = false;
@@ -455,6 +463,8 @@ private:
     static constexpr int kMaxProbes = 4;
     static constexpr int kMaxBk = 13;  // kernel sums Bk_m, m ≤ 12 (collocation: nodes − 1 ≤ 11)
     static constexpr int kTerms = 19;  // Taylor terms for λΔ < 1: 1/19! ≈ 8e-18
+    static_assert(kTerms == detail::kPsiTaylor && detail::kPsiAsym <= kMaxDeg + 1 && kMaxBk <= kPsiMax,
+                  "psi.hpp's tables serve the prefix and suffix power sums");
     // Step sizes 2^(k/8): 8 rungs per octave (steps at most 9 % below what the error control
     // allows), so that kernel_sums' entries serve the stages of many steps.
     static constexpr double kLadder = 8.0;
@@ -474,15 +484,15 @@ private:
     double col_eval(double delta, bool theta) const {
         // p and θ are asked at the same times (outputs): both from one pass, the second from the memo
         if (!(col_memo_ok_ && delta == col_memo_d_)) {
-            if (!sums_cached(delta, col_deg_)) {
+            if (!sums_cached(delta, col_deg_, col_half_)) {
                 // An offset no step node has (a grid output): evaluated directly, not cached.
                 col_direct(delta);
                 return theta ? col_memo_t_ : col_memo_p_;
             }
-            const KernelSums& S = kernel_sums(delta, col_deg_, theta);
+            const KernelSums& S = kernel_sums(delta, col_deg_, col_half_);
             double vp = 0.0, vt = 0.0;
             free_response2(S, vp, vt);
-            const double x = delta / col_h_;
+            const double x = col_half_ ? std::sqrt(delta / col_h_) : delta / col_h_;
             double r = 1.0;
             for (int m = 0; m <= col_deg_; ++m, r *= x) {
                 const double c = r * col_c_[static_cast<std::size_t>(m)];
@@ -504,8 +514,9 @@ private:
     // free_response2 + col_eval, with the same three regimes of λΔ).
     void col_direct(double delta) const {
         const int deg = col_deg_, n = F_.n;
+        const bool half = col_half_;
         std::array<double, kMaxBk> ch{};
-        const double x = delta / col_h_;
+        const double x = half ? std::sqrt(delta / col_h_) : delta / col_h_;
         double r = 1.0, qsum = 0.0;
         for (int m = 0; m <= deg; ++m, r *= x) {
             ch[static_cast<std::size_t>(m)] = col_c_[static_cast<std::size_t>(m)] * r;
@@ -518,9 +529,10 @@ private:
             // λΔ < 1: the polynomial part from the static prefix power sums, the decay directly
             const std::size_t st = static_cast<std::size_t>(jpow_ + 1), J = static_cast<std::size_t>(j1);
             double di = 1.0;
+            const auto& tay = psi_tables().taylor[half];
             for (int i = 0; i < kTerms; ++i, di *= -delta) {
                 double f = 0.0;
-                for (int k = 0; k <= deg; ++k) f += ch[static_cast<std::size_t>(k)] * fact(k) * kInvFact[static_cast<std::size_t>(i + k + 1)];
+                for (int k = 0; k <= deg; ++k) f += ch[static_cast<std::size_t>(k)] * tay[k][i];
                 f *= di * delta;
                 vp += f * Wp_[static_cast<std::size_t>(i) * st + J];
                 vt += f * Wt_[static_cast<std::size_t>(i) * st + J];
@@ -537,24 +549,22 @@ private:
             // 1 ≤ λΔ < 40 (or the modes past the power sums): exponential and forward recurrence
             const Eigen::Map<const Eigen::ArrayXd> lam(F_.lam.data() + j1, nm), av(a_.data() + j1, nm),
                 wp(F_.wp.data() + j1, nm), wt(F_.wt.data() + j1, nm);
-            auto xx = xs_.head(nm);
-            auto ph = ps_.head(nm);
-            auto u = rs_.head(nm);
-            xx = (lam * delta).inverse();  // 1/x
-            u = (-(lam * delta)).exp();
-            ph = (1.0 - u) * xx;  // φ1
-            u *= av;
-            u += (delta * ch[0]) * ph;
-            for (int m = 1; m <= deg; ++m) {
-                ph = (kInvFact[static_cast<std::size_t>(m)] - ph) * xx;  // φ_{m+1}
-                u += (delta * fact(m) * ch[static_cast<std::size_t>(m)]) * ph;
-            }
+            auto xv = xs_.head(nm);
+            auto rr = rs_.head(nm);
+            auto ee = es_.head(nm);
+            auto u = us_.head(nm);
+            xv = lam * delta;
+            rr = xv.inverse();
+            ee = (-xv).exp();
+            u = av * ee;
+            psi_columns(nm, xv.data(), rr.data(), ee.data(), half, deg, ps_.data(), hs_.data(),
+                        [&](int m, const auto& psi) { u += (delta * ch[static_cast<std::size_t>(m)]) * psi; });
             vp += (wp * u).sum();
             vt += (wt * u).sum();
         }
         if (jdead < n) {  // λΔ ≥ 40
             std::array<double, kMaxBk> sp{}, stt{};
-            dead_sums(jdead, delta, deg, sp, stt);
+            dead_sums(jdead, delta, deg, half, sp, stt);
             for (int k = 0; k <= deg; ++k) {
                 vp += delta * ch[static_cast<std::size_t>(k)] * sp[static_cast<std::size_t>(k)];
                 vt += delta * ch[static_cast<std::size_t>(k)] * stt[static_cast<std::size_t>(k)];
@@ -571,43 +581,41 @@ private:
     struct Prop {
         double h = -1.0;
         int deg = -1;
+        bool half = false;
         std::vector<double> e, M;
     };
-    const Prop& propagator(double h_in, int deg) const {
+    const Prop& propagator(double h_in, int deg, bool half) const {
         const double h = canonical_delta(h_in);
         std::uint64_t b;
         std::memcpy(&b, &h, sizeof b);
-        Prop& P = props_[static_cast<std::size_t>(((b >> 16) * 0x9E3779B97F4A7C15ull) >> 59)];
-        if (P.h == h && P.deg == deg) return P;
+        Prop& P = props_[static_cast<std::size_t>((((b >> 16) + half) * 0x9E3779B97F4A7C15ull) >> 59)];
+        if (P.h == h && P.deg == deg && P.half == half) return P;
         P.h = h;
         P.deg = deg;
+        P.half = half;
         const int w = deg + 1, n = F_.n;
         P.e.resize(static_cast<std::size_t>(n));
         P.M.resize(static_cast<std::size_t>(n * w));
-        // λh < 1: the Taylor path of phi_small, mode by mode
+        // λh < 1: the Taylor series, mode by mode
         const int j1 = F_.first_at_least(1.0 / h);
-        double ph[kMaxDeg + 3];
+        double ph[kPsiMax];
         for (int j = 0; j < j1; ++j) {
-            phi_small(F_.lam[static_cast<std::size_t>(j)] * h, w, ph);
-            P.e[static_cast<std::size_t>(j)] = ph[0];
-            for (int m = 0; m < w; ++m) P.M[static_cast<std::size_t>(m * n + j)] = h * fact(m) * ph[m + 1];
+            psi_mode(F_.lam[static_cast<std::size_t>(j)] * h, half, deg, ph, &P.e[static_cast<std::size_t>(j)]);
+            for (int m = 0; m < w; ++m) P.M[static_cast<std::size_t>(m * n + j)] = h * ph[m];
         }
         if (j1 < n) {
-            // λh ≥ 1: the forward recurrence φ_{k+1} = (1/k! − φ_k)/x (stable there), mode-parallel
+            // λh ≥ 1: the forward recurrences (stable there), mode-parallel
             const int nm = n - j1;
             const Eigen::Map<const Eigen::ArrayXd> lam(F_.lam.data() + j1, nm);
             Eigen::Map<Eigen::ArrayXd> e(P.e.data() + j1, nm);
             auto x = xs_.head(nm);
             auto r = rs_.head(nm);
-            auto ph1 = ps_.head(nm);
             x = lam * h;
             e = (-x.min(745.0)).exp();
             r = x.inverse();
-            ph1 = e;
-            for (int m = 0; m < w; ++m) {
-                ph1 = (kInvFact[static_cast<std::size_t>(m)] - ph1) * r;  // φ_{m+1}
-                Eigen::Map<Eigen::ArrayXd>(P.M.data() + static_cast<std::size_t>(m * n + j1), nm) = (h * fact(m)) * ph1;
-            }
+            psi_columns(nm, x.data(), r.data(), P.e.data() + j1, half, deg, ps_.data(), hs_.data(), [&](int m, const auto& psi) {
+                Eigen::Map<Eigen::ArrayXd>(P.M.data() + static_cast<std::size_t>(m * n + j1), nm) = h * psi;
+            });
         }
         return P;
     }
@@ -615,7 +623,7 @@ private:
         const double h = t1 - t0;
         if (!col_set_ || std::fabs(h - col_h_) > 1e-12 * std::max(1.0, std::fabs(t1)))
             throw std::logic_error("collocation accept_step without its step flux");
-        const Prop& P = propagator(h, col_deg_);
+        const Prop& P = propagator(h, col_deg_, col_half_);
         const int w = col_deg_ + 1, n = F_.n;
         Eigen::Map<Eigen::ArrayXd> av(a_.data(), n);
         av *= Eigen::Map<const Eigen::ArrayXd>(P.e.data(), n);
@@ -633,6 +641,7 @@ private:
     bool col_set_ = false;
     double col_h_ = 0.0;
     int col_deg_ = 0;
+    bool col_half_ = false;  // the step's flux is a polynomial in √(u/col_h_)
     std::array<double, kMaxBk> col_c_{};
     mutable std::vector<Prop> props_ = std::vector<Prop>(32);
 
@@ -760,7 +769,7 @@ private:
         }
         // Kernel sums over the fast modes: Afree = Σ w e^{−λΔ} a0 (the state's part) and
         // Bk = Σ w·k!·φ_{k+1}(−λΔ), which depend on Δ only and are cached (kernel_sums).
-        const KernelSums& S = kernel_sums(delta, deg, theta);
+        const KernelSums& S = kernel_sums(delta, deg, false);
         const auto& Bk = S.B(theta);
         const double Afree = free_response(S, theta);
         double F0 = 0.0, F1 = 0.0;
@@ -780,6 +789,7 @@ private:
     struct KernelSums {
         double delta = -1.0;
         int deg = -1;
+        bool half = false;  // the basis (u/hs)^{m/2} (thermal_affine)
         int j1 = 0, jdead = 0;
         std::array<double, kMaxBk> Bp{}, Bt{};  // p and θ weights, deg < kMaxBk
         const std::array<double, kMaxBk>& B(bool theta) const { return theta ? Bt : Bp; }
@@ -800,36 +810,39 @@ private:
         return d;
     }
     // The cache slot of a canonical Δ.
-    KernelSums& sums_slot(double delta) const {
+    KernelSums& sums_slot(double delta, bool half) const {
         std::uint64_t b;
         std::memcpy(&b, &delta, sizeof b);
-        return sums_[static_cast<std::size_t>(((b >> 16) * 0x9E3779B97F4A7C15ull) >> (64 - sums_bits()))];
+        return sums_[static_cast<std::size_t>((((b >> 16) + half) * 0x9E3779B97F4A7C15ull) >> (64 - sums_bits()))];
     }
-    bool sums_cached(double delta_in, int deg) const {
+    bool sums_cached(double delta_in, int deg, bool half) const {
         const double delta = canonical_delta(delta_in);
-        const KernelSums& S = sums_slot(delta);
-        return S.delta == delta && S.deg == deg;
+        const KernelSums& S = sums_slot(delta, half);
+        return S.delta == delta && S.deg == deg && S.half == half;
     }
-    const KernelSums& kernel_sums(double delta_in, int deg, bool /*theta: both are kept*/) const {
+    // The sums for p and θ (both are kept) in the basis α_m = m or m/2 (half).
+    const KernelSums& kernel_sums(double delta_in, int deg, bool half) const {
         const double delta = canonical_delta(delta_in);
-        KernelSums& S = sums_slot(delta);
-        if (S.delta == delta && S.deg == deg) return S;
+        KernelSums& S = sums_slot(delta, half);
+        if (S.delta == delta && S.deg == deg && S.half == half) return S;
         S.delta = delta;
         S.deg = deg;
+        S.half = half;
         S.Bp.fill(0.0);
         S.Bt.fill(0.0);
         S.jdead = F_.first_at_least(kDead / delta);
         // Modes with λΔ < 1 by their Taylor series in Δ over prefix power sums (kTerms terms:
         // (λΔ)^i/i! < 1e-17 beyond), instead of one exponential each:
-        //   Σ w·k!φ_{k+1}(−λΔ) = Σ_i (−Δ)^i·k!/(i+k+1)!·Σ w·λ^i.
+        //   Σ w·ψ_α(λΔ) = Σ_i (−Δ)^i·Γ(α+1)/Γ(α+i+2)·Σ w·λ^i.
         S.j1 = std::min(jpow_, F_.first_at_least(1.0 / delta));
         if (S.j1 > 0) {
             const std::size_t st = static_cast<std::size_t>(jpow_ + 1), J = static_cast<std::size_t>(S.j1);
+            const auto& tay = psi_tables().taylor[half];
             double di = 1.0;  // (−Δ)^i
             for (int i = 0; i < kTerms; ++i, di *= -delta) {
                 const double Wpi = Wp_[static_cast<std::size_t>(i) * st + J], Wti = Wt_[static_cast<std::size_t>(i) * st + J];
                 for (int k = 0; k <= deg; ++k) {
-                    const double f = di * fact(k) * kInvFact[static_cast<std::size_t>(i + k + 1)];
+                    const double f = di * tay[k][i];
                     S.Bp[static_cast<std::size_t>(k)] += f * Wpi;
                     S.Bt[static_cast<std::size_t>(k)] += f * Wti;
                 }
@@ -843,40 +856,33 @@ private:
         }
         if (nm > 0 && F_.lam[static_cast<std::size_t>(S.j1)] * delta >= 1.0) {
             // 1 ≤ λΔ < 40: one exponential per mode, vectorised (Eigen's packet exp), then the
-            // forward recurrence φ_{k+1} = (1/k! − φ_k)/x of phi_small, mode-parallel.
+            // forward recurrences of ψ, mode-parallel.
             using Arr = Eigen::ArrayXd;
             const Eigen::Map<const Arr> lam(F_.lam.data() + S.j1, nm), wp(F_.wp.data() + S.j1, nm),
                 wt(F_.wt.data() + S.j1, nm);
             Eigen::Map<Arr> e(S.e.data(), nm);
             auto x = xs_.head(nm);
             auto r = rs_.head(nm);
-            auto ph1 = ps_.head(nm);
             x = lam * delta;
             e = (-x).exp();
             r = x.inverse();
-            ph1 = (1.0 - e) * r;  // φ1
-            S.Bp[0] += (wp * ph1).sum();
-            S.Bt[0] += (wt * ph1).sum();
-            for (int k = 1; k <= deg; ++k) {
-                ph1 = (kInvFact[static_cast<std::size_t>(k)] - ph1) * r;  // φ_{k+1}
-                S.Bp[static_cast<std::size_t>(k)] += fact(k) * (wp * ph1).sum();
-                S.Bt[static_cast<std::size_t>(k)] += fact(k) * (wt * ph1).sum();
-            }
+            psi_columns(nm, x.data(), r.data(), S.e.data(), half, deg, ps_.data(), hs_.data(), [&](int k, const auto& psi) {
+                S.Bp[static_cast<std::size_t>(k)] += (wp * psi).sum();
+                S.Bt[static_cast<std::size_t>(k)] += (wt * psi).sum();
+            });
         } else {
-            double ph[kMaxDeg + 3];
+            double ph[kPsiMax];
             for (int j = S.j1; j < S.jdead; ++j) {
-                const double x = F_.lam[static_cast<std::size_t>(j)] * delta;
-                phi_small(x, deg + 1, ph);
-                S.e[static_cast<std::size_t>(j - S.j1)] = ph[0];
+                psi_mode(F_.lam[static_cast<std::size_t>(j)] * delta, half, deg, ph, &S.e[static_cast<std::size_t>(j - S.j1)]);
                 for (int k = 0; k <= deg; ++k) {
-                    S.Bp[static_cast<std::size_t>(k)] += F_.wp[static_cast<std::size_t>(j)] * fact(k) * ph[k + 1];
-                    S.Bt[static_cast<std::size_t>(k)] += F_.wt[static_cast<std::size_t>(j)] * fact(k) * ph[k + 1];
+                    S.Bp[static_cast<std::size_t>(k)] += F_.wp[static_cast<std::size_t>(j)] * ph[k];
+                    S.Bt[static_cast<std::size_t>(k)] += F_.wt[static_cast<std::size_t>(j)] * ph[k];
                 }
             }
         }
         if (S.jdead < F_.n) {
             std::array<double, kMaxBk> sp{}, stt{};
-            dead_sums(S.jdead, delta, deg, sp, stt);
+            dead_sums(S.jdead, delta, deg, half, sp, stt);
             for (int k = 0; k <= deg; ++k) {
                 S.Bp[static_cast<std::size_t>(k)] += sp[static_cast<std::size_t>(k)];
                 S.Bt[static_cast<std::size_t>(k)] += stt[static_cast<std::size_t>(k)];
@@ -885,24 +891,28 @@ private:
         return S;
     }
 
-    // The modes j ≥ J with λΔ ≥ 40 (e^{−x} ≈ 0), whose k!·φ_{k+1}(−x) = Σ_{i≤k} (−1)^{k−i}·(k!/i!)·
-    // x^{i−k−1}: sp[k] = Σ_j wp_j·k!·φ_{k+1}(−λ_jΔ), st[k] the same with wt, k ≤ deg, from the
+    // The modes j ≥ J with λΔ ≥ 40 (e^{−x} ≈ 0), whose ψ_α(x) ~ Σ_i (−1)^i·α(α−1)…(α−i+1)/x^{i+1}
+    // (psi_tables): sp[k] = Σ_j wp_j·ψ_{α_k}(λ_jΔ), st[k] the same with wt, k ≤ deg, from the
     // suffix sums (Σ w/(λΔ)^m = r^m·Ŝ_m).
-    void dead_sums(int J, double delta, int deg, std::array<double, kMaxBk>& sp, std::array<double, kMaxBk>& st) const {
+    void dead_sums(int J, double delta, int deg, bool half, std::array<double, kMaxBk>& sp,
+                   std::array<double, kMaxBk>& st) const {
+        const PsiTables& T = psi_tables();
+        int mmax = 0;
+        for (int k = 0; k <= deg; ++k) mmax = std::max(mmax, T.nasym[half][k]);
         const double lJ = F_.lam[static_cast<std::size_t>(J)], r = 1.0 / (lJ * delta);
-        double rSp[kMaxBk + 1], rSt[kMaxBk + 1];  // r^m·Ŝ_m, m = 1..deg+1
+        double rSp[kPsiAsym + 1], rSt[kPsiAsym + 1];  // r^m·Ŝ_m, m = 1..mmax
         double rm = 1.0;
-        for (int m = 1; m <= deg + 1; ++m) {
+        for (int m = 1; m <= mmax; ++m) {
             rm *= r;
             rSp[m] = rm * F_.sp(m, J);
             rSt[m] = rm * F_.st(m, J);
         }
         for (int k = 0; k <= deg; ++k) {
             double a = 0.0, b = 0.0;
-            for (int i = 0; i <= k; ++i) {
-                const double f = ((k - i) % 2 ? -1.0 : 1.0) * fact(k) * kInvFact[static_cast<std::size_t>(i)];
-                a += f * rSp[k + 1 - i];
-                b += f * rSt[k + 1 - i];
+            const double* c = T.asym[half][k];
+            for (int i = T.nasym[half][k]; i-- > 0;) {  // smallest terms first
+                a += c[i] * rSp[i + 1];
+                b += c[i] * rSt[i + 1];
             }
             sp[static_cast<std::size_t>(k)] = a;
             st[static_cast<std::size_t>(k)] = b;
@@ -1013,7 +1023,7 @@ private:
     // than all jpow_ modes, so they are extended on demand instead of rebuilt in accept_step.
     mutable std::vector<double> Ap_, At_;
     mutable int pow_ok_ = 0;
-    mutable Eigen::ArrayXd xs_, rs_, ps_;  // kernel_sums' work arrays over the fast modes
+    mutable Eigen::ArrayXd xs_, rs_, ps_, hs_, es_, us_;  // work arrays over the fast modes
     mutable std::vector<KernelSums> sums_;  // 2^sums_bits() slots (constructor)
     mutable std::vector<Decays> decays_;  // the DOP853 step's output decays (256 slots)
 

@@ -35,6 +35,8 @@ namespace {
 using model::Branch;
 constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr int kSub = 8;  // sub-samples per RK step for sign changes of event functions
+// A flux jump larger than this many flux tolerances starts the segment with a step in √(τ − τ_s).
+constexpr double kSqrtJump = 1e3;
 
 enum class Mode { Slip, Stick, Rest };
 
@@ -63,11 +65,16 @@ struct DopDense final : DenseOut {
 };
 
 // One Gauss–Lobatto collocation step of the heat-coupled system (colloc.hpp) and its dense output:
-// u_c(σ) = y0_c + Σ_m G[c][m]·σ^{m+1}/(m+1), G[c][m] = h·Σ_k f_k[c]·L_km.
+// u_c(σ) = y0_c + Σ_m G[c][m]·σ^{m+1}/(m+1), G[c][m] = h·Σ_k w_k·f_k[c]·L_km, with σ = (τ − ta)/h
+// and w_k = 1, or (sq: the step in s) σ = √((τ − ta)/h) and w_k = 2σ_k (dy/dσ = 2σh·f).
 struct ColStep final : DenseOut {
     const detail::LobattoTable* T = nullptr;
     int n = 0, nc = 0;
     double ta = 0.0, h = 0.0;
+    bool sq = false;
+    double sig(double dt) const { return sq ? std::sqrt(std::max(dt, 0.0) / h) : dt / h; }
+    /// Node i's offset from ta.
+    double node_dt(int i) const { return h * (sq ? T->sigma2 : T->sigma)[static_cast<std::size_t>(i)]; }
     std::vector<double> y0, Y, F, Q, G, Gi, free, coef, qc;  // Gi = G/(m+1)
     void resize(const detail::LobattoTable& tab, int ncomp) {
         T = &tab;
@@ -84,7 +91,9 @@ struct ColStep final : DenseOut {
         for (int c = 0; c < nc; ++c)
             for (int m = 0; m < n; ++m) {
                 double a = 0.0;
-                for (int k = 0; k < n; ++k) a += F[static_cast<std::size_t>(k * nc + c)] * T->L[static_cast<std::size_t>(k * n + m)];
+                for (int k = 0; k < n; ++k)
+                    a += (sq ? T->w2[static_cast<std::size_t>(k)] : 1.0) * F[static_cast<std::size_t>(k * nc + c)] *
+                         T->L[static_cast<std::size_t>(k * n + m)];
                 G[static_cast<std::size_t>(c * n + m)] = h * a;
                 Gi[static_cast<std::size_t>(c * n + m)] = h * a / (m + 1);
             }
@@ -95,15 +104,20 @@ struct ColStep final : DenseOut {
         }
     }
     double off(int i, double dt, double* dydt) const override {
-        const double s = dt / h;
+        const double s = sig(dt);
         const double* gi = Gi.data() + static_cast<std::size_t>(i * n);
         double u = 0.0;
         for (int m = n; m-- > 0;) u = u * s + gi[m];
         if (dydt) {
             const double* g = G.data() + static_cast<std::size_t>(i * n);
             double d = 0.0;
-            for (int m = n; m-- > 0;) d = d * s + g[m];
-            *dydt = d / h;
+            if (sq) {  // dy/dτ = (dy/dσ)/(2σh), and G[c][0] = 0 (w_0 = 0): Σ_{m≥1} G_m·σ^{m−1}/(2h)
+                for (int m = n; m-- > 1;) d = d * s + g[m];
+                *dydt = d / (2.0 * h);
+            } else {
+                for (int m = n; m-- > 0;) d = d * s + g[m];
+                *dydt = d / h;
+            }
         }
         return y0[static_cast<std::size_t>(i)] + u * s;
     }
@@ -113,7 +127,7 @@ struct ColStep final : DenseOut {
     double t0() const override { return ta; }
     /// The flux interpolant through the node fluxes at τ (in the step).
     double flux(double tau) const {
-        const double s = (tau - ta) / h;
+        const double s = sig(tau - ta);
         double r = 0.0;
         for (int m = n; m-- > 0;) r = r * s + qc[static_cast<std::size_t>(m)];
         return r;
@@ -213,9 +227,10 @@ private:
 
     // ---- collocation path (heat coupling, solver.heat_step = "collocation") ----
     Hit col_advance(double tmax, bool events_on);
-    /// One collocation step of size h from (t, y0) with f0 = y'(t) and the flux Q0 at t; false if
-    /// the fixed-point iteration does not converge. err: the embedded error norm.
-    bool col_step(double t, const double* y0, const double* f0, double Q0, double h, double phiref, double& err);
+    /// One collocation step of size h from (t, y0) with f0 = y'(t) and the flux Q0 at t, in
+    /// σ = (τ − t)/h or (sq) in σ = √((τ − t)/h); false if the fixed-point iteration does not
+    /// converge. err: the embedded error norm.
+    bool col_step(double t, const double* y0, const double* f0, double Q0, double h, bool sq, double phiref, double& err);
     Hit rk_find_event(double ta, double tb, double phiref, double& te);
     /// Grid outputs on (ta, tb] and extrema at kSub sub-samples, or at the fractions `sub` of the
     /// step (the collocation nodes, whose kernel sums the step has already computed).
@@ -244,6 +259,7 @@ private:
     DopDense dop_dense_;
     struct WEntry {
         double h = -1.0;
+        bool sq = false;
         std::vector<double> W;
     };
     std::array<WEntry, 64> wcache_;  // the collocation's thermal weights per step size
@@ -251,6 +267,7 @@ private:
     bool col_prev_ok_ = false;
     bool colloc_ = false;
     double crtol_ = 1e-7, catol_ = 1e-9;  // the collocation step's tolerances (solver.colloc_rtol)
+    double q_last_ = 0.0;  // the flux at the end of the last collocation step (0 before τ = 0)
     std::array<double, 16> cut_c_{};
     std::vector<double> cut_s_;
     const DenseOut* dn_ = nullptr;
@@ -1215,24 +1232,26 @@ Hit Driver::rk_advance(double tmax, bool events_on) {
 // the nodes), a conservative measure that also sees a flux the polynomial cannot represent
 // (the τ^{3/2} term of p right after an impact).
 
-bool Driver::col_step(double t, const double* y0, const double* f0, double Q0, double h, double phiref,
+bool Driver::col_step(double t, const double* y0, const double* f0, double Q0, double h, bool sq, double phiref,
                       double& err) {
     ColStep& C = col_;
     const detail::LobattoTable& T = *C.T;
     const int n = C.n, nc = C.nc, deg = n - 1;
     C.ta = t;
     C.h = h;
+    C.sq = sq;
     for (int c = 0; c < nc; ++c) C.y0[static_cast<std::size_t>(c)] = y0[c];
-    // W depends on h alone: cached per step size (the ladder's sizes recur)
-    WEntry& we = wcache_[static_cast<std::size_t>((std::hash<double>{}(h) * 0x9E3779B97F4A7C15ull) >> 58)];
-    const bool w_hit = we.h == h;
+    // W depends on h and the basis alone: cached per step size (the ladder's sizes recur)
+    WEntry& we = wcache_[static_cast<std::size_t>(((std::hash<double>{}(h) + sq) * 0x9E3779B97F4A7C15ull) >> 58)];
+    const bool w_hit = we.h == h && we.sq == sq;
     if (!w_hit) {
         we.h = h;
+        we.sq = sq;
         we.W.assign(static_cast<std::size_t>(n * n), 0.0);
     }
     for (int i = 1; i < n; ++i) {
-        const double d = T.sigma[static_cast<std::size_t>(i)] * h;
-        C.free[static_cast<std::size_t>(i)] = cpl_->thermal_affine(d, h, deg, w_hit ? nullptr : C.coef.data()) + m_.h_U(t + d);
+        const double d = C.node_dt(i);
+        C.free[static_cast<std::size_t>(i)] = cpl_->thermal_affine(d, h, deg, w_hit ? nullptr : C.coef.data(), sq) + m_.h_U(t + d);
         if (w_hit) continue;
         for (int k = 0; k < n; ++k) {
             double a = 0.0;
@@ -1245,7 +1264,7 @@ bool Driver::col_step(double t, const double* y0, const double* f0, double Q0, d
     // long: ~2 iterations fewer), else the Euler predictor with the start flux at every node.
     const bool extrap = col_prev_ok_ && h <= 3.0 * col_prev_.h && t == col_prev_.ta + col_prev_.h;
     for (int i = 0; i < n; ++i) {
-        const double d = T.sigma[static_cast<std::size_t>(i)] * h;
+        const double d = C.node_dt(i);
         if (extrap && i > 0) {
             const double dd = t + d - col_prev_.ta;
             for (int c = 0; c < nc; ++c) C.Y[static_cast<std::size_t>(i * nc + c)] = col_prev_.off(c, dd, nullptr);
@@ -1306,7 +1325,7 @@ bool Driver::col_step(double t, const double* y0, const double* f0, double Q0, d
                     break;
             }
             fi[2] = p;
-            if (nz_) cpl_->rhs(t + T.sigma[static_cast<std::size_t>(i)] * h, yi + 3, g, p, slip, fi + 3);
+            if (nz_) cpl_->rhs(t + C.node_dt(i), yi + 3, g, p, slip, fi + 3);
             // Unclamped, like the RK path's right-hand side: a contact that opens within the step is
             // an event there, and the flux polynomial cut at it must be the smooth continuation (the
             // kink of max(p, 0) beyond the event would spoil it on the part that is kept).
@@ -1318,8 +1337,9 @@ bool Driver::col_step(double t, const double* y0, const double* f0, double Q0, d
         double d = dq / (catol_ + crtol_ * std::fabs(C.Q[static_cast<std::size_t>(n - 1)]) + qs);
         for (int c = 0; c < nc; ++c) inv[c] = 1.0 / (catol_ + crtol_ * std::fabs(C.Y[static_cast<std::size_t>((n - 1) * nc + c)]));
         const double* Fp = C.F.data();
+        const double* Am = (sq ? T.Asq : T.A).data();
         for (int i = 1; i < n; ++i) {
-            const double* Ai = T.A.data() + static_cast<std::size_t>(i * n);
+            const double* Ai = Am + static_cast<std::size_t>(i * n);
             double* yi = C.Y.data() + static_cast<std::size_t>(i * nc);
             double acc[16] = {};
             for (int k = 0; k < n; ++k) {
@@ -1341,10 +1361,11 @@ bool Driver::col_step(double t, const double* y0, const double* f0, double Q0, d
     if (!converged) return false;
     // Embedded estimate (Hairer's RMS norm).
     const double* y1 = C.y(n - 1);
+    const std::vector<double>& bh = sq ? T.bhatsq : T.bhat;
     double s2 = 0.0;
     for (int c = 0; c < nc; ++c) {
         double a = 0.0;
-        for (int k = 0; k < n; ++k) a += T.bhat[static_cast<std::size_t>(k)] * C.F[static_cast<std::size_t>(k * nc + c)];
+        for (int k = 0; k < n; ++k) a += bh[static_cast<std::size_t>(k)] * C.F[static_cast<std::size_t>(k * nc + c)];
         const double yh = y0[c] + h * a;
         // ∫p (component 2) accumulates over the segment: its error is measured against the step's
         // own increment, i.e. relative to p itself (near a contact loss p → 0 and the event time
@@ -1405,7 +1426,14 @@ Hit Driver::col_advance(double tmax, bool events_on) {
             continue;
         }
         double err = kInf;
-        const bool ok = col_step(t, y_.data(), f0_.data(), Q0, h, phiref, err);
+        // The first step of a segment in s = √(τ − t) where the flux jumped at t (an impact, or the
+        // load and heating switched on at τ = 0): p and θ then have terms (τ − t)^{k+1/2} with
+        // coefficients ∝ the jump. Not after a jump within the tolerance's reach (the micro-impacts
+        // of chatter): there the plain step is the more accurate at an event early in the step
+        // (its error grows like Δ/h from the start, the step in s like √(Δ/h)).
+        const bool sq = o_.colloc_sqrt_start && t == t_start &&
+                        std::fabs(Q0 - q_last_) > kSqrtJump * (catol_ + crtol_ * std::fabs(Q0));
+        const bool ok = col_step(t, y_.data(), f0_.data(), Q0, h, sq, phiref, err);
         if (ok && o_.fixed_step > 0.0 && std::isfinite(err)) err = 0.0;
         if (!(ok && err <= 1.0)) {
             ++R_.work.rejected_steps;
@@ -1430,7 +1458,7 @@ Hit Driver::col_advance(double tmax, bool events_on) {
         for (int i = 0; i < n; ++i) y1_[static_cast<std::size_t>(i)] = col_.y(nodes - 1)[i];
         // The coupling answers in-step pressures and temperatures for this step's flux polynomial.
         auto Qf = [&](double tau) { return col_.flux(tau); };
-        cpl_->set_step_flux(h, nodes - 1, col_.qc.data());
+        cpl_->set_step_flux(h, nodes - 1, col_.qc.data(), sq);
         double se = kInf;
         if (events_on) hit = rk_find_event(t, t + h, phiref, se);
         if (failed_) {
@@ -1440,7 +1468,7 @@ Hit Driver::col_advance(double tmax, bool events_on) {
         const double te = hit.kind != HitKind::None ? t + se : kInf;
         const double tb = hit.kind != HitKind::None ? te : t + h;
         const double* yb = y1_.data();
-        const std::vector<double>* subs = &col_.T->sigma;
+        const std::vector<double>* subs = sq ? &col_.T->sigma2 : &col_.T->sigma;
         if (hit.kind != HitKind::None) {
             // The state at the event from the collocation polynomial (stage order n: its error is
             // below the step's estimated local error, which is of order n − 1), and the step cut
@@ -1450,19 +1478,19 @@ Hit Driver::col_advance(double tmax, bool events_on) {
             col_.all_off(se, ye_.data());
             yb = ye_.data();
             if (se > 0.0) {
-                const double r = se / h;
+                const double r = sq ? std::sqrt(se / h) : se / h;
                 double f = 1.0;
                 for (int m = 0; m < nodes; ++m, f *= r) cut_c_[static_cast<std::size_t>(m)] = col_.qc[static_cast<std::size_t>(m)] * f;
-                cpl_->set_step_flux(se, nodes - 1, cut_c_.data());
+                cpl_->set_step_flux(se, nodes - 1, cut_c_.data(), sq);
                 cut_s_.assign(1, 0.0);
-                for (int i = 1; i < nodes && col_.T->sigma[static_cast<std::size_t>(i)] * h < se; ++i)
-                    cut_s_.push_back(col_.T->sigma[static_cast<std::size_t>(i)] * h / se);
+                for (int i = 1; i < nodes && col_.node_dt(i) < se; ++i) cut_s_.push_back(col_.node_dt(i) / se);
                 cut_s_.push_back(1.0);
                 subs = &cut_s_;
             }
         }
         if (tb > t) {
             rk_record(t, tb, phiref, true, subs);
+            q_last_ = col_.flux(tb);
             cpl_->accept_step(t, tb, Qf, yb + 3);
         }
         if (end_of_step(hit, t, tb, te, yb, n, phiref, t_start, last, h)) return failed_ ? Hit{} : hit;

@@ -89,6 +89,7 @@ std::vector<BadCase> corpus() {
         {"rtol above 1", "[solver]\nrtol = 2\n", {}, "solver.rtol", {"2", "0 < rtol < 1"}},
         {"rtol zero", "[solver]\nrtol = 0\n", {}, "solver.rtol", {"0", "0 < rtol < 1"}},
         {"modes zero", "[solver]\nmodes = 0\n", {}, "solver.modes", {"0", "1 <= modes <= 100000"}},
+        {"colloc_sqrt_start string", "[solver]\ncolloc_sqrt_start = \"yes\"\n", {}, "solver.colloc_sqrt_start", {"yes", "true or false"}},
         {"colloc_rtol zero", "[solver]\ncolloc_rtol = 0\n", {}, "solver.colloc_rtol", {"0", "1e-13 <= colloc_rtol <= 0.01"}},
         {"colloc_nodes two", "[solver]\ncolloc_nodes = 2\n", {}, "solver.colloc_nodes", {"2", "3 <= colloc_nodes <= 12"}},
         {"heat_step typo", "[solver]\nheat_step = \"colocation\"\n", {}, "solver.heat_step",

@@ -1,6 +1,7 @@
 // The collocation step of the heat-coupled system (solver.heat_step = "collocation", the default):
 // its Gauss–Lobatto tables, its convergence order with uniform steps (2n − 2 at the nodes on a
-// smooth solution; 5/2 from a flux jump, the rate the τ^{3/2} term of p allows), and agreement
+// smooth solution; 5/2 from a flux jump, the rate the τ^{3/2} term of p allows; the first step in
+// √τ that removes that limit), its kernel responses ψ_α to the half-integer powers, and agreement
 // with the independent DOP853 step on the Figure 3 scene. The hard cases (test_heat_hard.cpp) run
 // both steps too.
 #include <algorithm>
@@ -8,7 +9,11 @@
 #include <cmath>
 #include <vector>
 
+#include <gsl/gsl_errno.h>
+#include <gsl/gsl_integration.h>
+
 #include "../../src/solver/colloc.hpp"
+#include "../../src/solver/psi.hpp"
 #include "test_heat_cases.hpp"
 
 using namespace tribomc;
@@ -30,6 +35,7 @@ solver::Problem first_flight(double gamma1, int nodes, double h) {
     pr.solver.horizon = 1.8;
     pr.solver.colloc_nodes = nodes;
     pr.solver.fixed_step = h;
+    pr.solver.colloc_sqrt_start = false;  // the plain rule on every step (the test below: with it)
     pr.outputs.grid_start = 0.0;
     pr.outputs.grid_stop = 1.8;
     pr.outputs.grid_points = 3;
@@ -43,7 +49,62 @@ double max_abs_diff(const std::vector<double>& a, const std::vector<double>& b) 
     return a.size() == b.size() ? e : INFINITY;
 }
 
+// ψ_α(x) = ∫₀¹ e^{−x(1−t)}·t^α dt by adaptive quadrature, in u = √(1 − t) (smooth for half-integer
+// α too) over the part where the integrand is above e^{−60}.
+double psi_quad(double x, double alpha) {
+    struct P {
+        double x, a;
+    } prm{x, alpha};
+    gsl_function f;
+    f.function = [](double u, void* v) {
+        const auto* q = static_cast<const P*>(v);
+        const double t = 1.0 - u * u;
+        return std::exp(-q->x * u * u) * std::pow(t, q->a) * 2.0 * u;
+    };
+    f.params = &prm;
+    const double umax = std::sqrt(std::min(1.0, 60.0 / x));
+    gsl_integration_workspace* w = gsl_integration_workspace_alloc(1000);
+    double r = 0.0, e = 0.0;
+    // asks for 1e-15; the 61-point rule on this smooth integrand gets there even where its
+    // estimate cannot show it (GSL's "tolerance cannot be achieved"): the handler is off for it
+    const gsl_error_handler_t* old = gsl_set_error_handler_off();
+    gsl_integration_qag(&f, 0.0, umax, 0.0, 2e-14, 1000, GSL_INTEG_GAUSS61, w, &r, &e);
+    gsl_set_error_handler(old);
+    gsl_integration_workspace_free(w);
+    return r;
+}
+
 }  // namespace
+
+TEST_CASE("collocation: kernel responses psi to integer and half-integer powers", "[heat][colloc]") {
+    // psi.hpp's three regimes (Taylor below x = 1, the forward recurrences, the asymptotic series
+    // from x = 40) and its mode-parallel form against adaptive quadrature.
+    for (bool half : {false, true}) {
+        double worst[13] = {};
+        for (double x : {1e-9, 1e-4, 0.01, 0.3, 0.999, 1.0, 1.7, 4.0, 12.0, 39.9, 40.0, 150.0, 1e4, 1e8}) {
+            double pm[13], e = 0.0;
+            solver::detail::psi_mode(x, half, 12, pm, &e);
+            CHECK(e == Approx(std::exp(-x)).epsilon(1e-15).margin(1e-300));
+            double xs[1] = {x}, rs[1] = {1.0 / x}, es[1] = {std::exp(-x)}, wi[1], wh[1], pc[13] = {};
+            if (x >= 1.0)
+                solver::detail::psi_columns(1, xs, rs, es, half, 12, wi, wh, [&](int m, const auto& v) { pc[m] = v(0); });
+            for (int m = 0; m <= 12; ++m) {
+                const double a = half ? 0.5 * m : m, q = psi_quad(x, a);
+                double err = std::fabs(pm[m] - q) / q;
+                if (x >= 1.0) err = std::max(err, std::fabs(pc[m] - q) / q);
+                if (x >= solver::detail::kPsiDead) err = std::max(err, std::fabs(solver::detail::psi_asym(x, half, m) - q) / q);
+                worst[m] = std::max(worst[m], err);
+            }
+        }
+        // The forward recurrence from x = 1 amplifies round-off by up to Γ(α+1) (measured, integer
+        // powers: 2.3e-16 at m = 0, 5.6e-13 at m = 7 (the default 8 nodes), 8.3e-8 at m = 12;
+        // half-integer powers: at most 7.0e-14 up to m = 12).
+        for (int m = 0; m <= 12; ++m) {
+            INFO("half " << half << ", m = " << m << ": worst relative error " << worst[m]);
+            CHECK(worst[m] <= 1e-14 * std::max(1.0, std::tgamma((half ? 0.5 * m : m) + 1.0)));
+        }
+    }
+}
 
 TEST_CASE("collocation: Gauss-Lobatto tables", "[heat][colloc]") {
     for (int n = 3; n <= 12; ++n) {
@@ -133,6 +194,38 @@ TEST_CASE("collocation: a flux jump limits uniform steps to order 5/2 (the tau^{
         CHECK(std::log2(ep[i - 1] / ep[i]) == Approx(2.5).margin(0.25));
         CHECK(std::log2(ev[i - 1] / ev[i]) == Approx(2.5).margin(0.25));
     }
+}
+
+TEST_CASE("collocation: the first step in sqrt(tau) after the flux jump", "[heat][colloc]") {
+    // The same scene and reference as above. The first step as a polynomial in s = √τ represents
+    // the τ^{k+1/2} terms the flux jump leaves in p, θ and v: with uniform steps h = 0.1 it reaches
+    // the reference's own accuracy (measured p 3.2e-13, v 1.9e-12, θ 3.7e-13, flat down to
+    // h = 0.00625), where the plain first step errs by p 4.2e-9, v 5.9e-8, θ 1.2e-8 and converges
+    // at the 5/2 rate of the test above.
+    auto ref = first_flight(0.2, 8, 0.0);
+    ref.solver.heat_step = solver::HeatStep::RK;
+    ref.solver.modes = 400;
+    ref.solver.rtol = 1e-13;
+    ref.solver.atol = 1e-15;
+    const auto r = solver::solve(ref);
+    REQUIRE(r.ok());
+    double e[2][3];
+    for (bool sq : {false, true}) {
+        auto pr = first_flight(0.2, 8, 0.1);
+        pr.solver.modes = 400;
+        pr.solver.colloc_sqrt_start = sq;
+        const auto a = solver::solve(pr);
+        REQUIRE(a.ok());
+        e[sq][0] = max_abs_diff(a.series.p, r.series.p);
+        e[sq][1] = max_abs_diff(a.series.v, r.series.v);
+        e[sq][2] = max_abs_diff(a.series.theta, r.series.theta);
+    }
+    INFO("plain: p " << e[0][0] << ", v " << e[0][1] << ", theta " << e[0][2] << "; sqrt start: p " << e[1][0] << ", v "
+                     << e[1][1] << ", theta " << e[1][2]);
+    CHECK(e[1][0] <= 1e-11);
+    CHECK(e[1][1] <= 1e-10);
+    CHECK(e[1][2] <= 1e-11);
+    for (int c = 0; c < 3; ++c) CHECK(e[0][c] >= 1e3 * e[1][c]);
 }
 
 TEST_CASE("collocation: agrees with the DOP853 step on the Figure 3 scene, with and without wear", "[heat][colloc]") {

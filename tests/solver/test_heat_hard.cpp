@@ -6,6 +6,7 @@
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <string>
+#include <vector>
 
 #include "test_heat_cases.hpp"
 
@@ -17,6 +18,14 @@ namespace {
 struct Pair {
     solver::SampleResult modal, pde, modal_rk;
 };
+
+// The kinds of the events other than chatter's micro-impacts, in order.
+std::vector<int> macro_events(const solver::SampleResult& r) {
+    std::vector<int> k;
+    for (const auto& e : r.events)
+        if (!(e.kind == solver::EventKind::Impact && std::fabs(e.v_before) < 1e-3)) k.push_back(static_cast<int>(e.kind));
+    return k;
+}
 
 // Modal and PDE at the default (collocation) step, and modal on the DOP853 step: the two heat
 // methods and the two integrators must agree.
@@ -46,7 +55,13 @@ Pair both(solver::Problem pr, int pde_points = 48, double tol = 1e-6) {
     CHECK(sp <= tol);
     CHECK(st <= tol);
     CHECK(r.modal.events.size() == r.pde.events.size());
-    CHECK(r.modal.events.size() == r.modal_rk.events.size());
+    // The two integrators: the same events, but a chatter sequence (rebounds below 1e-3) may end
+    // a few micro-impacts earlier or later (where the rebound speed falls below the accumulation
+    // threshold depends on the last digits of a speed that shrinks by k per impact).
+    const auto ma = macro_events(r.modal), mb = macro_events(r.modal_rk);
+    CHECK(ma == mb);
+    CHECK(std::fabs(static_cast<double>(r.modal.events.size()) - static_cast<double>(r.modal_rk.events.size())) <=
+          0.01 * static_cast<double>(r.modal_rk.events.size()));
     return r;
 }
 

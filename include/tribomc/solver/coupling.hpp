@@ -50,20 +50,23 @@ public:
     /// lives outside the ODE and the driver collocates the coupled system on each step.
     virtual bool collocation() const { return false; }
     /// The thermal part of the contact expression at Δ after the start of the current step
-    /// (0 < Δ ≤ hs) as an affine function of a flux polynomial Q̂(u) = Σ_{m≤deg} c_m·(u/hs)^m on
-    /// (0, Δ): returns the part without flux (the states' free decay) and writes coef[m] with
-    /// thermal = free + Σ_m coef[m]·c_m (coef may be null: the free part only; coef depends on Δ
-    /// and hs alone, the free part on the state). The full contact expression is
+    /// (0 < Δ ≤ hs) as an affine function of a flux polynomial Q̂(u) = Σ_{m≤deg} c_m·(u/hs)^{α_m}
+    /// on (0, Δ), α_m = m (half = false) or m/2 (half = true: a polynomial in s = √(u/hs), the
+    /// collocation's first step after an event, where p and θ have terms (τ − τ_s)^{k+1/2}):
+    /// returns the part without flux (the states' free decay) and writes coef[m] with
+    /// thermal = free + Σ_m coef[m]·c_m (coef may be null: the free part only; coef depends on Δ,
+    /// hs and the basis alone, the free part on the state). The full contact expression is
     /// h_U(τ) − u^w + thermal.
-    virtual double thermal_affine(double /*delta*/, double /*hs*/, int deg, double* coef) const {
+    virtual double thermal_affine(double /*delta*/, double /*hs*/, int deg, double* coef, bool /*half*/ = false) const {
         if (coef)
             for (int m = 0; m <= deg; ++m) coef[m] = 0.0;
         return 0.0;
     }
     /// The collocation path's flux on the step from the current step start: Q̂(u) = Σ_{m≤deg}
-    /// c_m·(u/h)^m. contact() and theta() within (t0, t0 + h] then answer for it, and the next
-    /// accept_step(t0, t0 + h, …) advances the heat states with it. Default: nothing.
-    virtual void set_step_flux(double /*h*/, int /*deg*/, const double* /*c*/) {}
+    /// c_m·(u/h)^{α_m} (α_m as in thermal_affine). contact() and theta() within (t0, t0 + h] then
+    /// answer for it, and the next accept_step(t0, t0 + h, …) advances the heat states with it.
+    /// Default: nothing.
+    virtual void set_step_flux(double /*h*/, int /*deg*/, const double* /*c*/, bool /*half*/ = false) {}
     /// Largest stable/accurate step the coupling allows (e.g. 3/λ of the fastest ODE mode), or +inf.
     virtual double max_step() const;
     /// Step-size ladder: if n > 0 the RK path rounds its proposed step down to a power 2^(k/n)

@@ -50,6 +50,9 @@ struct SolverOptions {
     /// step and its relative tolerance (absolute: 1e-2 of it). rtol/atol above are DOP853's.
     HeatStep heat_step = HeatStep::Collocation;
     int colloc_nodes = 8;
+    /// The first collocation step after every event (and at τ = 0) is a polynomial in
+    /// s = √(τ − τ_event): the flux jumps or kinks there and p, θ have terms (τ − τ_event)^{k+1/2}.
+    bool colloc_sqrt_start = true;
     double colloc_rtol = 3e-8;  // Figure 3: p 5e-10, θ 1.3e-8, θ within 1e-3 after impacts ≤ 3.3e-7
     double heat_ode_rate = 3.0;
     double heat_stability = 3.0;
