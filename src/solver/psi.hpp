@@ -5,6 +5,7 @@
 #include <gsl/gsl_sf_dawson.h>
 
 #include <Eigen/Core>
+#include <algorithm>
 #include <cmath>
 
 namespace tribomc::solver::detail {
@@ -23,6 +24,56 @@ constexpr double kPsiDead = 40.0;  // from here on the asymptotic series (e^{−
 //                                                      at x = 40),
 // and the half chain starts from ψ_{−1/2}(x) = 2·D(√x)/√x (D: Dawson's integral), ψ_{1/2} =
 // (1 − D(√x)/√x)/x.
+// Dawson's integral D(y) = e^{−y²}∫₀^y e^{t²} dt for the half chain's base, ~15× cheaper than
+// gsl_sf_dawson (which costs ~640 instructions a call, 14 % of a Figure 3 sample's): on [1, 8)
+// Chebyshev series of 14 terms on panels of width 1/2 (their coefficients fall below 3e-16 by
+// the 13th), fitted once to GSL at the Chebyshev points; from 8 on the asymptotic series
+// D(y) = (1/2y)·Σ_k (2k−1)!!/(2y²)^k (16 terms: < 2e-16 relative at y = 8); below 1 GSL.
+inline double dawson(double y) {
+    constexpr int kPanels = 14, kCoef = 14;
+    struct Tab {
+        double c[kPanels][kCoef];
+        Tab() {
+            // The DCT's sums in long double (in double their round-off, ~3e-16 per coefficient,
+            // summed to 3e-15); its cosines in double (long double ones cost 3 M instructions).
+            const double pi = 3.141592653589793;
+            double cs[kCoef][kCoef];  // cos(π·j·(k + 1/2)/N)
+            for (int j = 0; j < kCoef; ++j)
+                for (int k = 0; k < kCoef; ++k) cs[j][k] = std::cos(pi * ((j * (2 * k + 1)) % (4 * kCoef)) / (2 * kCoef));
+            for (int p = 0; p < kPanels; ++p) {
+                double f[kCoef];
+                for (int k = 0; k < kCoef; ++k) f[k] = gsl_sf_dawson(1.25 + 0.5 * p + 0.25 * cs[1][k]);
+                for (int j = 0; j < kCoef; ++j) {
+                    long double a = 0.0L;
+                    for (int k = 0; k < kCoef; ++k) a += static_cast<long double>(f[k]) * cs[j][k];
+                    c[p][j] = static_cast<double>((j == 0 ? 1.0L : 2.0L) * a / kCoef);
+                }
+            }
+        }
+    };
+    if (!(y >= 1.0)) return gsl_sf_dawson(y);
+    if (y >= 8.0) {
+        const double r = 1.0 / (2.0 * y * y);
+        double s = 1.0, t = 1.0;
+        for (int k = 1; k <= 16; ++k) {
+            t *= (2 * k - 1) * r;
+            s += t;
+        }
+        return s / (2.0 * y);
+    }
+    static const Tab T;
+    const int p = std::min(kPanels - 1, static_cast<int>((y - 1.0) * 2.0));
+    const double t = 4.0 * (y - 1.25 - 0.5 * p), t2 = 2.0 * t;  // in [−1, 1]
+    const double* c = T.c[p];
+    double b1 = 0.0, b2 = 0.0;
+    for (int j = kCoef - 1; j > 0; --j) {
+        const double b0 = c[j] + t2 * b1 - b2;
+        b2 = b1;
+        b1 = b0;
+    }
+    return c[0] + t * b1 - b2;
+}
+
 constexpr int kPsiMax = 13;     // m ≤ 12
 constexpr int kPsiTaylor = 19;  // = KernelCoupling::kTerms (the prefix power sums' rows)
 constexpr int kPsiAsym = 20;    // ≤ kMaxDeg + 1: the suffix sums' rows are m ≤ kMaxDeg + 1
@@ -71,7 +122,7 @@ inline void psi_mode(double x, bool half, int deg, double* out, double* e) {
     double pi = (1.0 - *e) * r, ph = 0.0;
     if (half) {
         const double y = std::sqrt(x);
-        ph = (1.0 - gsl_sf_dawson(y) / y) * r;
+        ph = (1.0 - dawson(y) / y) * r;
     }
     out[0] = pi;
     for (int m = 1; m <= deg; ++m) {
@@ -98,7 +149,7 @@ void psi_columns(int n, const double* x, const double* r, const double* e, bool 
     if (half)
         for (int j = 0; j < n; ++j) {
             const double y = std::sqrt(x[j]);
-            wh[j] = (1.0 - gsl_sf_dawson(y) / y) * r[j];
+            wh[j] = (1.0 - dawson(y) / y) * r[j];
         }
     col(0, pi);
     for (int m = 1; m <= deg; ++m) {

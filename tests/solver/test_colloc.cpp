@@ -76,6 +76,19 @@ double psi_quad(double x, double alpha) {
 
 }  // namespace
 
+TEST_CASE("collocation: the fast Dawson integral against GSL's", "[heat][colloc]") {
+    // Measured: 2.5e-15 at most, near y = 3.95, where against 40-digit quadrature GSL errs by 8e-16
+    // and the fit (to GSL's values) by 1.9e-15; elsewhere both are within 6.5e-16 of it.
+    double worst = 0.0;
+    for (int i = 0; i <= 200000; ++i) {
+        const double y = 0.5 * std::pow(400.0, i / 200000.0);  // 0.5 … 200, every panel and the tail
+        const double g = gsl_sf_dawson(y);
+        worst = std::max(worst, std::fabs(solver::detail::dawson(y) - g) / g);
+    }
+    INFO("worst relative difference " << worst);
+    CHECK(worst <= 3e-15);
+}
+
 TEST_CASE("collocation: kernel responses psi to integer and half-integer powers", "[heat][colloc]") {
     // psi.hpp's three regimes (Taylor below x = 1, the forward recurrences, the asymptotic series
     // from x = 40) and its mode-parallel form against adaptive quadrature.
