@@ -480,7 +480,9 @@ private:
     // contact() and theta() inside the step are the exact response to it, from the same kernel
     // sums as thermal_affine (so an output at a node is the collocation's own p), and accept_step
     // advances every mode exactly with it (col_accept).
-    bool col_in_step(double t) const { return col_set_ && t > t_cur_ && t <= t_cur_ + col_h_ * (1.0 + 1e-12); }
+    // (up to 1 % past the step's end: the driver locates an event that closes a step it redid to
+    // that event on the polynomial's continuation, up to 0.1 % past the end)
+    bool col_in_step(double t) const { return col_set_ && t > t_cur_ && t <= t_cur_ + col_h_ * (1.0 + 1e-2); }
     double col_eval(double delta, bool theta) const {
         // p and θ are asked at the same times (outputs): both from one pass, the second from the memo
         if (!(col_memo_ok_ && delta == col_memo_d_)) {

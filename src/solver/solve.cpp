@@ -263,7 +263,7 @@ private:
         std::vector<double> W;
     };
     std::array<WEntry, 64> wcache_;  // the collocation's thermal weights per step size
-    ColStep col_, col_prev_;  // the step being taken, and the last accepted one (its predictor)
+    ColStep col_, col_prev_, col_keep_;  // col_keep_: a step while it is redone to an event  // the step being taken, and the last accepted one (its predictor)
     bool col_prev_ok_ = false;
     bool colloc_ = false;
     double crtol_ = 1e-7, catol_ = 1e-9;  // the collocation step's tolerances (solver.colloc_rtol)
@@ -840,10 +840,21 @@ void Driver::rk_record(double ta, double tb, double phiref, bool include_end, co
             for (std::size_t j = 1; j < mm; ++j)
                 if (y[j] > y[k]) k = j;
             double best = y[k];
-            if (mm >= 3 && best >= (theta ? theta_max_ : p_max_)) {
-                // the three points around the best (at an end of the step: its two neighbours inside)
-                const std::size_t kc = std::clamp<std::size_t>(k, 1, mm - 2);
-                double x0 = ts[kc - 1], x1 = ts[kc], x2 = ts[kc + 1], f0 = y[kc - 1], f1 = y[kc], f2 = y[kc + 1];
+            if (mm < 3) return best;
+            // the three points around the best (at an end of the step: its two neighbours inside)
+            const std::size_t kc = std::clamp<std::size_t>(k, 1, mm - 2);
+            double x0 = ts[kc - 1], x1 = ts[kc], x2 = ts[kc + 1], f0 = y[kc - 1], f1 = y[kc], f2 = y[kc + 1];
+            // Refined where the best node, or the vertex of the parabola through it and its
+            // neighbours (nodes of a long step are up to ~0.2·h apart), beats the running maximum.
+            double vertex = best;
+            {
+                const double d1 = (f1 - f0) / (x1 - x0), d2 = (f2 - f1) / (x2 - x1), c = (d2 - d1) / (x2 - x0);
+                if (c < 0.0) {
+                    const double xv = std::clamp(0.5 * (x0 + x1) - d1 / (2.0 * c), x0, x2);
+                    vertex = f1 + (xv - x1) * (d1 + c * (xv - x0));
+                }
+            }
+            if (std::max(best, vertex) >= (theta ? theta_max_ : p_max_)) {
                 for (int it = 0; it < 4; ++it) {
                     const double d1 = (f1 - f0) / (x1 - x0), d2 = (f2 - f1) / (x2 - x1), c = (d2 - d1) / (x2 - x0);
                     if (!(c < 0.0)) break;
@@ -1460,10 +1471,46 @@ Hit Driver::col_advance(double tmax, bool events_on) {
         auto Qf = [&](double tau) { return col_.flux(tau); };
         cpl_->set_step_flux(h, nodes - 1, col_.qc.data(), sq);
         double se = kInf;
+        const std::size_t nmarks = marks_.size();
         if (events_on) hit = rk_find_event(t, t + h, phiref, se);
         if (failed_) {
             commit(t, y_.data());
             return {};
+        }
+        double hs = h;  // the length of the step col_ holds
+        if (hit.kind != HitKind::None && se > 0.0 && se < h && !(o_.fixed_step > 0.0)) {
+            // The step is redone to end at the event: on the dense output (stage order n) inside a
+            // long step the state at the event, and through the impact map everything after it,
+            // errs far more than at a node (order 2n − 2); the event is then located again on the
+            // new step (up to 0.1 % past its end). Without this, event times erred by up to 9e-9 at
+            // colloc_rtol 5e-8 on Figure 3 (θ just after impacts by 3.4e-6), with it by 9.5e-10.
+            // (Not with solver.fixed_step: there the steps stay the uniform ones asked for.)
+            col_keep_ = col_;
+            double err2 = kInf;
+            bool redone = false;
+            ++R_.work.steps;
+            if (col_step(t, y_.data(), f0_.data(), Q0, se, sq, phiref, err2) && err2 <= 1.0) {
+                marks_.resize(nmarks);
+                cpl_->set_step_flux(se, nodes - 1, col_.qc.data(), sq);
+                double se2 = kInf;
+                const Hit hit2 = rk_find_event(t, t + 1.001 * se, phiref, se2);
+                if (failed_) {
+                    commit(t, y_.data());
+                    return {};
+                }
+                if (hit2.kind != HitKind::None) {
+                    hit = hit2;
+                    hs = se;
+                    se = se2;
+                    redone = true;
+                }
+            }
+            if (!redone) {  // the original step and its event (found again, with its marks)
+                col_ = col_keep_;
+                marks_.resize(nmarks);
+                cpl_->set_step_flux(h, nodes - 1, col_.qc.data(), sq);
+                hit = rk_find_event(t, t + h, phiref, se);
+            }
         }
         const double te = hit.kind != HitKind::None ? t + se : kInf;
         const double tb = hit.kind != HitKind::None ? te : t + h;
@@ -1478,7 +1525,7 @@ Hit Driver::col_advance(double tmax, bool events_on) {
             col_.all_off(se, ye_.data());
             yb = ye_.data();
             if (se > 0.0) {
-                const double r = sq ? std::sqrt(se / h) : se / h;
+                const double r = sq ? std::sqrt(se / hs) : se / hs;
                 double f = 1.0;
                 for (int m = 0; m < nodes; ++m, f *= r) cut_c_[static_cast<std::size_t>(m)] = col_.qc[static_cast<std::size_t>(m)] * f;
                 cpl_->set_step_flux(se, nodes - 1, cut_c_.data(), sq);

@@ -36,6 +36,7 @@ solver::Problem first_flight(double gamma1, int nodes, double h) {
     pr.solver.colloc_nodes = nodes;
     pr.solver.fixed_step = h;
     pr.solver.colloc_sqrt_start = false;  // the plain rule on every step (the test below: with it)
+    pr.solver.colloc_rtol = 1e-12;        // the fixed-point iteration converges to this (not the error control)
     pr.outputs.grid_start = 0.0;
     pr.outputs.grid_stop = 1.8;
     pr.outputs.grid_points = 3;
@@ -98,9 +99,10 @@ TEST_CASE("collocation: kernel responses psi to integer and half-integer powers"
             double pm[13], e = 0.0;
             solver::detail::psi_mode(x, half, 12, pm, &e);
             CHECK(e == Approx(std::exp(-x)).epsilon(1e-15).margin(1e-300));
-            double xs[1] = {x}, rs[1] = {1.0 / x}, es[1] = {std::exp(-x)}, wi[1], wh[1], pc[13] = {};
+            // (two equal modes: a one-element Eigen map trips GCC's -Warray-bounds on the packet path)
+            double xs[2] = {x, x}, rs[2] = {1.0 / x, 1.0 / x}, es[2] = {std::exp(-x), std::exp(-x)}, wi[2], wh[2], pc[13] = {};
             if (x >= 1.0)
-                solver::detail::psi_columns(1, xs, rs, es, half, 12, wi, wh, [&](int m, const auto& v) { pc[m] = v(0); });
+                solver::detail::psi_columns(2, xs, rs, es, half, 12, wi, wh, [&](int m, const auto& v) { pc[m] = v(1); });
             for (int m = 0; m <= 12; ++m) {
                 const double a = half ? 0.5 * m : m, q = psi_quad(x, a);
                 double err = std::fabs(pm[m] - q) / q;
