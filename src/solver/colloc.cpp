@@ -62,6 +62,7 @@ LobattoTable::LobattoTable(int nodes) : n(nodes) {
     A.assign(static_cast<std::size_t>(n * n), 0.0);
     b.assign(static_cast<std::size_t>(n), 0.0);
     bhat.assign(static_cast<std::size_t>(n), 0.0);
+    lomit.assign(static_cast<std::size_t>(n), 0.0);
     for (int k = 0; k < n; ++k) {
         const auto c = lagrange(s, k, -1);
         for (int m = 0; m < n; ++m) L[static_cast<std::size_t>(k * n + m)] = static_cast<double>(c[static_cast<std::size_t>(m)]);
@@ -75,6 +76,9 @@ LobattoTable::LobattoTable(int nodes) : n(nodes) {
         b[static_cast<std::size_t>(k)] = static_cast<double>(bk);
         if (k != n - 2) {
             const auto ch = lagrange(s, k, n - 2);
+            long double v = 0.0L;
+            for (int m = n; m-- > 0;) v = v * s[static_cast<std::size_t>(n - 2)] + ch[static_cast<std::size_t>(m)];
+            lomit[static_cast<std::size_t>(k)] = static_cast<double>(v);
             long double bh = 0.0L;
             for (int m = 0; m < n; ++m) bh += ch[static_cast<std::size_t>(m)] / (m + 1);
             bhat[static_cast<std::size_t>(k)] = static_cast<double>(bh);

@@ -1385,7 +1385,20 @@ bool Driver::col_step(double t, const double* y0, const double* f0, double Q0, d
         const double r = (y1[c] - yh) / sk;
         s2 += r * r;
     }
-    err = std::sqrt(s2 / nc);
+    {
+        // The flux polynomial's error: node n − 2's flux against the interpolant through the
+        // others. θ is the kernel's response to that polynomial alone, so where p hardly feels θ
+        // (a large Biot number: θ small, p ≈ h_U) its error shows only here; and the first step
+        // in √τ represents a flux smooth in τ to a cubic only.
+        double qo = 0.0, qm = 0.0;
+        for (int k = 0; k < n; ++k) {
+            qo += T.lomit[static_cast<std::size_t>(k)] * C.Q[static_cast<std::size_t>(k)];
+            qm = std::max(qm, std::fabs(C.Q[static_cast<std::size_t>(k)]));
+        }
+        const double r = (C.Q[static_cast<std::size_t>(n - 2)] - qo) / (catol_ + crtol_ * qm);
+        s2 += r * r;
+    }
+    err = std::sqrt(s2 / (nc + 1));
     C.build_dense();
     return true;
 }
