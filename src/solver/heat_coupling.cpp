@@ -40,6 +40,7 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <cstdio>
 #include <cstring>
 #include <limits>
 #include <memory>
@@ -271,14 +272,100 @@ struct StepCache {
     }
 };
 
+constexpr int kMaxBk = 13;  // kernel sums Bk_m, m ≤ 12 (collocation: nodes − 1 ≤ 11)
+
+// The Δ-only part of the fast states' response (KernelCoupling::kernel_sums).
+struct KernelSums {
+    double delta = -1.0;
+    int deg = -1;
+    bool half = false;  // the basis (u/hs)^{m/2} (thermal_affine)
+    int j1 = 0, jdead = 0;
+    std::array<double, kMaxBk> Bp{}, Bt{};  // p and θ weights, deg < kMaxBk
+    const std::array<double, kMaxBk>& B(bool theta) const { return theta ? Bt : Bp; }
+    std::vector<double> e;  // e^{−λ_jΔ}, j ∈ [j1, jdead)
+    std::vector<double> elow;  // collocation: e^{−λ_jΔ}, j < j1 (the free response without power sums)
+};
+// A per-mode propagator over a step (KernelCoupling::propagator).
+struct Prop {
+    double h = -1.0;
+    int deg = -1;
+    bool half = false;
+    std::vector<double> e, M;
+};
+// e^{−λΔ} at an output offset (KernelCoupling::decays).
+struct Decays {
+    double delta = -1.0;
+    std::vector<double> e;
+};
+
+// What a heat coupling derives from its kernel alone: the modes (slow ones for the DOP853 step, fast
+// ones sorted), the prefix power sums, and the caches of kernel sums, propagators and decays per Δ
+// (pure functions of the canonical Δ: a sample's results do not depend on which samples filled
+// them). The samples of an ensemble with the same heat parameters share one (make_heat_coupling's
+// cache): the Bessel roots, the modal weights and most kernel sums are then computed once per rank.
+struct KernelShared {
+    bool built = false;
+    double qp = 0.0, qt = 0.0;
+    int modes = 0;
+    std::vector<double> slam, swp, swt;  // RK states (slow modes)
+    FastModes F;
+    int jpow = 0;                        // prefix power sums over the fast modes j < jpow
+    std::vector<double> Wp, Wt;          // Σ_{j<J} w·λ^i (row i, column J)
+    std::vector<std::unique_ptr<KernelSums>> sums;  // 2^sums_bits() slots, allocated when first used
+    std::vector<Prop> props = std::vector<Prop>(32);
+    std::vector<Decays> decays;          // the DOP853 step's output decays (256 slots)
+};
+
 class KernelCoupling final : public Coupling {
+    // (declared first: the references below are bound to its parts)
+    std::shared_ptr<KernelShared> S_;
+    std::vector<double>&slam_, &swp_, &swt_;
+    FastModes& F_;
+    int& jpow_;
+    std::vector<double>&Wp_, &Wt_;
+    std::vector<std::unique_ptr<KernelSums>>& sums_;
+    std::vector<Prop>& props_;
+    std::vector<Decays>& decays_;
+
 public:
-    KernelCoupling(const model::Params& p, bool wear, const Kernel& k, const HeatCouplingKnobs& kn, bool colloc)
-        : h_(p.h_U), kw_(p.kw), wear_(wear), colloc_(colloc), nodes_(kn.flux_nodes), K_(colloc ? 0 : kn.predictor),
-          qp_(k.qp), qt_(k.qt), modes_(k.eigen_modes) {
+    // S: the kernel's shared part, built here from k if it is not yet (k may then be null).
+    KernelCoupling(const model::Params& p, bool wear, std::shared_ptr<KernelShared> S, const Kernel* k,
+                   const HeatCouplingKnobs& kn, bool colloc)
+        : S_(std::move(S)), slam_(S_->slam), swp_(S_->swp), swt_(S_->swt), F_(S_->F), jpow_(S_->jpow), Wp_(S_->Wp),
+          Wt_(S_->Wt), sums_(S_->sums), props_(S_->props), decays_(S_->decays), h_(p.h_U), kw_(p.kw), wear_(wear),
+          colloc_(colloc), nodes_(kn.flux_nodes), K_(colloc ? 0 : kn.predictor) {
+        if (!S_->built) {
+            if (!k) throw std::logic_error("KernelCoupling: an unbuilt shared kernel without its kernel");
+            build_shared(*k, kn);
+        }
+        qp_ = S_->qp;
+        qt_ = S_->qt;
+        modes_ = S_->modes;
+        if (F_.n == 0) K_ = 0;  // no fast states: nothing to predict
+        for (int i = 0; i < K_; ++i) plam_[static_cast<std::size_t>(i)] = kProbeRate * (i + 1);
+        double lmax = 0.0;
+        for (double l : slam_) lmax = std::max(lmax, l);
+        for (int i = 0; i < K_; ++i) lmax = std::max(lmax, plam_[static_cast<std::size_t>(i)]);
+        max_step_ = lmax > 0.0 ? kn.stability / lmax : std::numeric_limits<double>::infinity();
+        a_.assign(static_cast<std::size_t>(F_.n), 0.0);
+        a_prev_ = a_;
+        for (auto* v : {&xs_, &rs_, &ps_, &hs_, &es_, &us_}) v->setZero(F_.n);
+        work_.assign(static_cast<std::size_t>(kMaxDeg + 3), 0.0);
+        ns_ = static_cast<int>(slam_.size());
+        if (!colloc_) {  // the collocation step's free response uses the decays (KernelSums::elow)
+            const std::size_t st = static_cast<std::size_t>(jpow_ + 1);
+            Ap_.assign(kTerms * st, 0.0);
+            At_.assign(kTerms * st, 0.0);
+        }
+    }
+
+    void build_shared(const Kernel& k, const HeatCouplingKnobs& kn) {
+        S_->qp = k.qp;
+        S_->qt = k.qt;
+        S_->modes = k.eigen_modes;
         std::vector<int> fast;
         for (int j = 0; j < k.size(); ++j) {
-            if (!colloc && k.lambda[static_cast<std::size_t>(j)] <= kn.ode_rate) {
+            if (!colloc_ && k.lambda[static_cast<std::size_t>(j)] <= kn.ode_rate) {
                 slam_.push_back(k.lambda[static_cast<std::size_t>(j)]);
                 swp_.push_back(k.wp[static_cast<std::size_t>(j)]);
                 swt_.push_back(k.wt[static_cast<std::size_t>(j)]);
@@ -293,29 +380,14 @@ public:
             F_.wt.push_back(k.wt[static_cast<std::size_t>(j)]);
         }
         F_.build();
-        if (F_.n == 0) K_ = 0;  // no fast states: nothing to predict
-        for (int i = 0; i < K_; ++i) plam_[static_cast<std::size_t>(i)] = kProbeRate * (i + 1);
-        double lmax = 0.0;
-        for (double l : slam_) lmax = std::max(lmax, l);
-        for (int i = 0; i < K_; ++i) lmax = std::max(lmax, plam_[static_cast<std::size_t>(i)]);
-        max_step_ = lmax > 0.0 ? kn.stability / lmax : std::numeric_limits<double>::infinity();
-        a_.assign(static_cast<std::size_t>(F_.n), 0.0);
-        a_prev_ = a_;
         sums_.resize(std::size_t{1} << sums_bits());
         if (!colloc_) decays_.resize(256);
-        for (auto* v : {&xs_, &rs_, &ps_, &hs_, &es_, &us_}) v->setZero(F_.n);
-        work_.assign(static_cast<std::size_t>(kMaxDeg + 3), 0.0);
-        ns_ = static_cast<int>(slam_.size());
         // Prefix power sums for the modes with λΔ < 1 (see in_step); only over λ ≤ 1e15 so that
         // λ^19 stays finite.
         jpow_ = F_.first_at_least(1e15);
         const std::size_t st = static_cast<std::size_t>(jpow_ + 1);
         Wp_.assign(kTerms * st, 0.0);
         Wt_.assign(kTerms * st, 0.0);
-        if (!colloc_) {  // the collocation step's free response uses the decays (KernelSums::elow)
-            Ap_.assign(kTerms * st, 0.0);
-            At_.assign(kTerms * st, 0.0);
-        }
         std::vector<double> lp(static_cast<std::size_t>(jpow_), 1.0);  // λ_J^i, one multiplication per row
         for (int i = 0; i < kTerms; ++i) {
             double a = 0.0, b = 0.0;
@@ -328,6 +400,7 @@ public:
                 Wt_[static_cast<std::size_t>(i) * st + static_cast<std::size_t>(J + 1)] = b;
             }
         }
+        S_->built = true;
     }
 
     int size() const override { return ns_ + K_ + (wear_ ? 1 : 0); }
@@ -461,7 +534,6 @@ public:
 
 private:
     static constexpr int kMaxProbes = 4;
-    static constexpr int kMaxBk = 13;  // kernel sums Bk_m, m ≤ 12 (collocation: nodes − 1 ≤ 11)
     static constexpr int kTerms = 19;  // Taylor terms for λΔ < 1: 1/19! ≈ 8e-18
     static_assert(kTerms == detail::kPsiTaylor && detail::kPsiAsym <= kMaxDeg + 1 && kMaxBk <= kPsiMax,
                   "psi.hpp's tables serve the prefix and suffix power sums");
@@ -580,12 +652,6 @@ private:
     // Per-mode propagator over a step h for the monomial flux basis: a_j(h) = e_j·a_j(0) +
     // Σ_m M[m·n + j]·c_m with M = h·m!·φ_{m+1}(−λ_j h) (column m over the modes); cached per
     // canonical h (steps come from the ladder, so most steps find theirs).
-    struct Prop {
-        double h = -1.0;
-        int deg = -1;
-        bool half = false;
-        std::vector<double> e, M;
-    };
     const Prop& propagator(double h_in, int deg, bool half) const {
         const double h = canonical_delta(h_in);
         std::uint64_t b;
@@ -645,7 +711,6 @@ private:
     int col_deg_ = 0;
     bool col_half_ = false;  // the step's flux is a polynomial in √(u/col_h_)
     std::array<double, kMaxBk> col_c_{};
-    mutable std::vector<Prop> props_ = std::vector<Prop>(32);
 
     bool in_post(double t) const { return has_post_ && t >= t_prev_ && t < t_cur_; }
 
@@ -788,22 +853,12 @@ private:
     // time resolution the RK has), so that the same stage offset c_i·h of steps of one size h
     // (solver steps come from a ladder of sizes, step_ladder()) finds its entry again: the
     // exponentials are then not recomputed for every stage of every step.
-    struct KernelSums {
-        double delta = -1.0;
-        int deg = -1;
-        bool half = false;  // the basis (u/hs)^{m/2} (thermal_affine)
-        int j1 = 0, jdead = 0;
-        std::array<double, kMaxBk> Bp{}, Bt{};  // p and θ weights, deg < kMaxBk
-        const std::array<double, kMaxBk>& B(bool theta) const { return theta ? Bt : Bp; }
-        std::vector<double> e;  // e^{−λ_jΔ}, j ∈ [j1, jdead)
-        std::vector<double> elow;  // collocation: e^{−λ_jΔ}, j < j1 (the free response without power sums)
-    };
-    // Slots of the kernel-sum cache: a sample meets a few hundred distinct Δ. Every slot is memory
-    // the sample touches for the first time (~10 µs per 4 kB page on the VMs measured), so the
-    // cache is sized to the collocation step's needs (512 slots: 19.7 M instructions on Figure 3
-    // against 21.6 M with 256 and 19.3 M with 1024, and 3.8 ms for a cold sample against 4.8 ms) and
-    // larger for the DOP853 step, whose stage offsets are many more.
-    int sums_bits() const { return colloc_ ? 9 : 11; }
+    // Slots of the kernel-sum cache: a Figure 3 sample meets ~500 distinct Δ (the node offsets of
+    // ~30 step sizes, in both bases, and of the steps redone to events), and the samples of an
+    // ensemble share the cache (KernelShared). 2048 slots: 14.3 M instructions per warm sample
+    // against 15.7 M with 512. A slot is allocated when first used: memory touched for the first
+    // time costs ~10 µs per 4 kB page on the VMs measured, and a cold sample touches only its own.
+    int sums_bits() const { return 11; }
     static double canonical_delta(double d) {
         std::uint64_t b;
         std::memcpy(&b, &d, sizeof b);
@@ -812,15 +867,20 @@ private:
         return d;
     }
     // The cache slot of a canonical Δ.
-    KernelSums& sums_slot(double delta, bool half) const {
+    std::unique_ptr<KernelSums>& sums_ptr(double delta, bool half) const {
         std::uint64_t b;
         std::memcpy(&b, &delta, sizeof b);
         return sums_[static_cast<std::size_t>((((b >> 16) + half) * 0x9E3779B97F4A7C15ull) >> (64 - sums_bits()))];
     }
+    KernelSums& sums_slot(double delta, bool half) const {
+        auto& q = sums_ptr(delta, half);
+        if (!q) q = std::make_unique<KernelSums>();
+        return *q;
+    }
     bool sums_cached(double delta_in, int deg, bool half) const {
         const double delta = canonical_delta(delta_in);
-        const KernelSums& S = sums_slot(delta, half);
-        return S.delta == delta && S.deg == deg && S.half == half;
+        const auto& q = sums_ptr(delta, half);
+        return q && q->delta == delta && q->deg == deg && q->half == half;
     }
     // The sums for p and θ (both are kept) in the basis α_m = m or m/2 (half).
     const KernelSums& kernel_sums(double delta_in, int deg, bool half) const {
@@ -978,10 +1038,6 @@ private:
     // e^{−λ_jΔ} for the modes with λΔ < 40 at the output offsets Δ of a step (the grid points
     // and the 8 sub-samples of rk_record): like the kernel sums, cached per canonical Δ, so the
     // sub-samples j/8 of steps of one size share them.
-    struct Decays {
-        double delta = -1.0;
-        std::vector<double> e;
-    };
     const Decays& decays(double delta_in) const {
         const double delta = canonical_delta(delta_in);
         std::uint64_t b;
@@ -1003,12 +1059,10 @@ private:
     bool wear_;
     bool colloc_;  // every kernel state outside the ODE, in-step values by thermal_affine
     int nodes_, K_;
-    double qp_, qt_;
-    int modes_;
+    double qp_ = 0.0, qt_ = 0.0;
+    int modes_ = 0;
     int ns_ = 0;
-    std::vector<double> slam_, swp_, swt_;  // RK states (slow modes)
     std::array<double, kMaxProbes> plam_{}, zp0_{};  // probe rates, probe states at t_cur_
-    FastModes F_;
     double max_step_ = 0.0;
     std::vector<double> a_, a_prev_;  // fast states at t_cur_ and t_prev_
     double sum_p_ = 0.0, sum_t_ = 0.0;  // Σ w·a at t_cur_
@@ -1018,16 +1072,12 @@ private:
     mutable bool post_hit_ = false;  // post_p_, post_t_: both sums at Δ = post_dd_ on the last step
     mutable double post_dd_ = 0.0, post_p_ = 0.0, post_t_ = 0.0;
     mutable double Q0_ = 0.0;  // flux at the current step's start (post-event after an event)
-    int jpow_ = 0;                         // prefix power sums over the fast modes j < jpow_
-    std::vector<double> Wp_, Wt_;          // Σ_{j<J} w·λ^i (row i, column J)
     // Σ_{j<J} w·a·λ^i at the current step start (J·kTerms + i), valid for J ≤ pow_ok_: a step's
     // in_step calls need them only up to the modes with λΔ < 1 for their smallest Δ, far fewer
     // than all jpow_ modes, so they are extended on demand instead of rebuilt in accept_step.
     mutable std::vector<double> Ap_, At_;
     mutable int pow_ok_ = 0;
     mutable Eigen::ArrayXd xs_, rs_, ps_, hs_, es_, us_;  // work arrays over the fast modes
-    mutable std::vector<KernelSums> sums_;  // 2^sums_bits() slots (constructor)
-    mutable std::vector<Decays> decays_;  // the DOP853 step's output decays (256 slots)
 
     void ensure_pow(int J) const {
         for (; pow_ok_ < J; ++pow_ok_) {
@@ -1070,31 +1120,44 @@ std::unique_ptr<Coupling> make_heat_coupling(const model::Params& p, const model
                                              const HeatCouplingKnobs& kn) {
     validate(kn);
     const heat::HeatParams hp{p.Bi, p.omega_t, p.gamma1};
-    Kernel k;
-    switch (o.heat) {
-        case HeatMethod::Modal: {
-            if (o.modes < 1 || o.modes > 100000)
-                throw ConfigError("solver.modes", std::to_string(o.modes), "1 <= modes <= 100000");
-            heat::ModalOptions mo;
-            mo.modes = o.modes;
-            mo.tail = o.tail == HeatTail::None ? heat::Tail::None
-                      : o.tail == HeatTail::QuasiStatic ? heat::Tail::QuasiStatic
-                                                        : heat::Tail::Memory;
-            mo.tail_tmin = kn.tail_tmin;
-            mo.tail_ratio = kn.tail_ratio;
-            mo.tail_nodes = kn.tail_nodes;
-            k = heat::modal_kernel(hp, mo);
-            break;
+    const bool colloc = o.heat_step == HeatStep::Collocation;
+    if (o.heat == HeatMethod::Modal && (o.modes < 1 || o.modes > 100000))
+        throw ConfigError("solver.modes", std::to_string(o.modes), "1 <= modes <= 100000");
+    if (o.heat == HeatMethod::PDE && (o.pde_points < 4 || o.pde_points > 400))
+        throw ConfigError("solver.pde_points", std::to_string(o.pde_points), "4 <= pde_points <= 400");
+    if (o.heat == HeatMethod::Direct) return make_direct_coupling(p, e, o);  // heat_direct.cpp: O(N²) product integration
+    // Everything the shared kernel part depends on, exactly (%a).
+    char key[512];
+    std::snprintf(key, sizeof key, "%d %a %a %a %d %d %a %a %d %d %a %d", static_cast<int>(o.heat), hp.Bi, hp.omega_t,
+                  hp.gamma1, o.modes, static_cast<int>(o.tail), kn.tail_tmin, kn.tail_ratio, kn.tail_nodes, o.pde_points,
+                  kn.ode_rate, colloc ? 1 : 0);
+    // A few per thread (each holds ~1 MB of caches); the most recently used first.
+    thread_local std::vector<std::pair<std::string, std::shared_ptr<KernelShared>>> cache;
+    for (std::size_t i = 0; i < cache.size(); ++i)
+        if (cache[i].first == key) {
+            std::rotate(cache.begin(), cache.begin() + static_cast<std::ptrdiff_t>(i), cache.begin() + static_cast<std::ptrdiff_t>(i) + 1);
+            return std::make_unique<KernelCoupling>(p, e.wear, cache.front().second, nullptr, kn, colloc);
         }
-        case HeatMethod::PDE:
-            if (o.pde_points < 4 || o.pde_points > 400)
-                throw ConfigError("solver.pde_points", std::to_string(o.pde_points), "4 <= pde_points <= 400");
-            k = heat::pde_kernel(hp, o.pde_points);
-            break;
-        case HeatMethod::Direct:
-            return make_direct_coupling(p, e, o);  // heat_direct.cpp: O(N²) product integration
+    Kernel k;
+    if (o.heat == HeatMethod::Modal) {
+        heat::ModalOptions mo;
+        mo.modes = o.modes;
+        mo.tail = o.tail == HeatTail::None ? heat::Tail::None
+                  : o.tail == HeatTail::QuasiStatic ? heat::Tail::QuasiStatic
+                                                    : heat::Tail::Memory;
+        mo.tail_tmin = kn.tail_tmin;
+        mo.tail_ratio = kn.tail_ratio;
+        mo.tail_nodes = kn.tail_nodes;
+        k = heat::modal_kernel(hp, mo);
+    } else {
+        k = heat::pde_kernel(hp, o.pde_points);
     }
-    return std::make_unique<KernelCoupling>(p, e.wear, k, kn, o.heat_step == HeatStep::Collocation);
+    auto shared = std::make_shared<KernelShared>();
+    auto c = std::make_unique<KernelCoupling>(p, e.wear, shared, &k, kn, colloc);
+    constexpr std::size_t kKeep = 4;
+    if (cache.size() >= kKeep) cache.pop_back();
+    cache.insert(cache.begin(), {key, std::move(shared)});
+    return c;
 }
 
 void validate(const HeatCouplingKnobs& kn) {
