@@ -17,6 +17,7 @@
 #include <limits>
 #include <memory>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 #include "colloc.hpp"
@@ -1349,21 +1350,31 @@ bool Driver::col_step(double t, const double* y0, const double* f0, double Q0, d
         for (int c = 0; c < nc; ++c) inv[c] = 1.0 / (catol_ + crtol_ * std::fabs(C.Y[static_cast<std::size_t>((n - 1) * nc + c)]));
         const double* Fp = C.F.data();
         const double* Am = (sq ? T.Asq : T.A).data();
-        for (int i = 1; i < n; ++i) {
-            const double* Ai = Am + static_cast<std::size_t>(i * n);
-            double* yi = C.Y.data() + static_cast<std::size_t>(i * nc);
-            double acc[16] = {};
-            for (int k = 0; k < n; ++k) {
-                const double a = Ai[k];
-                const double* fk = Fp + k * nc;
-                for (int c = 0; c < nc; ++c) acc[c] += a * fk[c];
+        // Y_i = y0 + h·Σ_k A_ik·F_k, with the component count a constant for the common cases
+        // (mechanics and ∫p, with or without wear): the inner loops then unroll (~1.7 M
+        // instructions a Figure 3 sample with a run-time count).
+        auto update = [&](auto ncc) {
+            constexpr int NC = decltype(ncc)::value;
+            const int m = NC > 0 ? NC : nc;
+            for (int i = 1; i < n; ++i) {
+                const double* Ai = Am + static_cast<std::size_t>(i * n);
+                double* yi = C.Y.data() + static_cast<std::size_t>(i * nc);
+                double acc[16] = {};
+                for (int k = 0; k < n; ++k) {
+                    const double a = Ai[k];
+                    const double* fk = Fp + k * m;
+                    for (int c = 0; c < m; ++c) acc[c] += a * fk[c];
+                }
+                for (int c = 0; c < m; ++c) {
+                    const double yn = y0[c] + h * acc[c];
+                    d = std::max(d, std::fabs(yn - yi[c]) * inv[c]);
+                    yi[c] = yn;
+                }
             }
-            for (int c = 0; c < nc; ++c) {
-                const double yn = y0[c] + h * acc[c];
-                d = std::max(d, std::fabs(yn - yi[c]) * inv[c]);
-                yi[c] = yn;
-            }
-        }
+        };
+        if (nc == 3) update(std::integral_constant<int, 3>{});
+        else if (nc == 4) update(std::integral_constant<int, 4>{});
+        else update(std::integral_constant<int, 0>{});
         if (!std::isfinite(d)) return false;
         converged = d <= 1e-3 || (it > 4 && d >= dprev && d <= 1e-1);  // the iteration's round-off floor
         if (it > 8 && d > 1e3 && d >= 0.5 * dprev) return false;          // not contracting: a smaller step
