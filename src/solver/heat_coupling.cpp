@@ -312,7 +312,7 @@ struct KernelShared {
     int jpow = 0;                        // prefix power sums over the fast modes j < jpow
     std::vector<double> Wp, Wt;          // Σ_{j<J} w·λ^i (row i, column J)
     std::vector<std::unique_ptr<KernelSums>> sums;  // 2^sums_bits() slots, allocated when first used
-    std::vector<Prop> props = std::vector<Prop>(32);
+    std::vector<Prop> props = std::vector<Prop>(128);  // filled when first used
     std::vector<Decays> decays;          // the DOP853 step's output decays (256 slots)
 };
 
@@ -656,7 +656,7 @@ private:
         const double h = canonical_delta(h_in);
         std::uint64_t b;
         std::memcpy(&b, &h, sizeof b);
-        Prop& P = props_[static_cast<std::size_t>((((b >> 16) + half) * 0x9E3779B97F4A7C15ull) >> 59)];
+        Prop& P = props_[static_cast<std::size_t>((((b >> 16) + half) * 0x9E3779B97F4A7C15ull) >> 57)];
         if (P.h == h && P.deg == deg && P.half == half) return P;
         P.h = h;
         P.deg = deg;
