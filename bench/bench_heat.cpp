@@ -90,7 +90,7 @@ void BM_Fig3_Step(benchmark::State& st) {
 
 }  // namespace
 
-BENCHMARK(BM_Fig3_Step)->ArgNames({"colloc", "tol_exp", "grid"})->Args({0, 0, 0})->Args({0, 9, 0})->Args({0, 9, 1})->Args({1, 0, 0})->Args({1, 0, 1})->Args({1, 7, 0})->Args({1, 8, 0})->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_Fig3_Step)->ArgNames({"colloc", "tol_exp", "grid"})->Args({0, 0, 0})->Args({0, 9, 0})->Args({0, 9, 1})->Args({1, 0, 0})->Args({1, 0, 1})->Args({1, 5, 0})->Args({1, 5, 1})->Args({1, 7, 0})->Args({1, 8, 0})->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Fig3_Modal)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Fig3_PDE)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Fig3_Modal_Wear)->Unit(benchmark::kMillisecond);

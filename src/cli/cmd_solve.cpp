@@ -3,14 +3,17 @@
 // replays sample I of an ensemble file with its full event log (DESIGN.md "Command line").
 #include <hdf5.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <filesystem>
-#include <optional>
 #include <limits>
+#include <optional>
 #include <sstream>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -38,7 +41,12 @@ struct SolveArgs {
     std::string out;
     std::string sample_text;       // --sample I as given
     long long sample = kNoSample;  // parsed: kNoSample when not given; any given value is checked
+    int repeat = 1;                // --repeat N: solve N times in this process (timing)
 };
+
+// --repeat: the median wall time of solves 2..N, which meet a warm process (the heat kernel and its
+// caches shared as in an ensemble); NaN for N = 1.
+double g_warm_wall = std::numeric_limits<double>::quiet_NaN();
 
 // --out: checked before the trajectory is solved (a long horizon must not be lost to a typo).
 void check_out_path(const std::string& out) {
@@ -134,6 +142,7 @@ void write_result_json(io::JsonWriter& w, const solver::Problem& pr, const solve
     w.key("work").begin_object();
     w.field("steps", r.work.steps).field("rejected_steps", r.work.rejected_steps).field("events", r.work.events);
     w.field("rhs_evals", r.work.rhs_evals).field("modes", r.work.modes).field("wall_seconds", r.work.wall_seconds);
+    if (!std::isnan(g_warm_wall)) w.field("wall_seconds_warm", g_warm_wall);
     w.end_object();
     w.end_object();
 }
@@ -164,6 +173,7 @@ void print_human(const solver::Problem& pr, const solver::SampleResult& r, const
         std::printf("  %-15s %.12g\n", solver::scalar_names()[static_cast<std::size_t>(i)], solver::get_scalar(r.scalars, i));
     std::printf("work: steps %ld, rejected %ld, events %ld, evaluations %ld, modes %d, wall %.3g s\n", r.work.steps,
                 r.work.rejected_steps, r.work.events, r.work.rhs_evals, r.work.modes, r.work.wall_seconds);
+    if (!std::isnan(g_warm_wall)) std::printf("work: warm solve (median of the repeats after the first) %.3g s\n", g_warm_wall);
 }
 
 // A single trajectory as HDF5: /series/<name>, /events/<field>, scalars and the scene as attributes.
@@ -310,6 +320,24 @@ void run_solve(const SolveArgs& a) {
     }
     if (!pr.outputs.grid().empty() && pr.outputs.series.empty()) pr.outputs.series = {"phi", "v", "p", "theta", "wear"};
     const auto r = solver::solve(pr);
+    if (a.repeat > 1) {
+        std::vector<double> walls;
+        for (int i = 1; i < a.repeat; ++i) {
+            const auto ri = solver::solve(pr);
+            // every repeat must give the first one's trajectory bit for bit (the shared caches hold
+            // pure functions of their keys)
+            auto same = [](const std::vector<double>& x, const std::vector<double>& y) {
+                return x.size() == y.size() && (x.empty() || std::memcmp(x.data(), y.data(), x.size() * sizeof(double)) == 0);
+            };
+            if (!(same(ri.series.tau, r.series.tau) && same(ri.series.p, r.series.p) && same(ri.series.theta, r.series.theta) &&
+                  same(ri.series.v, r.series.v) && ri.events.size() == r.events.size() &&
+                  std::memcmp(&ri.scalars.p_max, &r.scalars.p_max, sizeof(double)) == 0))
+                throw std::runtime_error("solve --repeat: repeat " + std::to_string(i + 1) + " differs from the first solve");
+            walls.push_back(ri.work.wall_seconds);
+        }
+        std::sort(walls.begin(), walls.end());
+        g_warm_wall = walls[walls.size() / 2];
+    }
     if (a.json) {
         io::JsonWriter w;
         write_result_json(w, pr, r, phys ? &*phys : nullptr);
@@ -332,8 +360,13 @@ const cli::Registrar reg(20, [](CLI::App& app) {
     cmd->add_flag("--json", args.json, "print one JSON object: params, effects, status, events, orbit, series, scalars, work");
     cmd->add_option("--out", args.out, "also write the trajectory (series, events, scalars) to FILE.h5");
     cmd->add_option("--sample", args.sample_text, "replay sample I of the result file INPUT with its full event log");
+    cmd->add_option("--repeat", args.repeat,
+                    "solve N times in this process and report the median wall time of solves 2..N (work.wall_seconds_warm; "
+                    "1 <= N <= 100000)");
     cmd->callback([] {
         args.sample = parse_sample(args.sample_text);
+        if (args.repeat < 1 || args.repeat > 100000)
+            throw ConfigError("--repeat", std::to_string(args.repeat), "1 <= N <= 100000");
         run_solve(args);
     });
 });

@@ -516,8 +516,11 @@ public:
         return fp;
     }
 
-    void set_step_flux(double h, int deg, const double* c, bool half) override {
+    void set_step_flux(double h, int deg, const double* c, bool half, const double* nodes, int nn) override {
         if (deg >= kMaxBk) throw std::invalid_argument("set_step_flux: degree " + std::to_string(deg));
+        if (nn > kMaxBk) throw std::invalid_argument("set_step_flux: nodes " + std::to_string(nn));
+        col_nn_ = nodes ? nn : 0;
+        for (int i = 0; i < col_nn_; ++i) col_nodes_[static_cast<std::size_t>(i)] = canonical_delta(nodes[i]);
         col_h_ = h;
         col_deg_ = deg;
         col_half_ = half;
@@ -558,8 +561,12 @@ private:
     double col_eval(double delta, bool theta) const {
         // p and θ are asked at the same times (outputs): both from one pass, the second from the memo
         if (!(col_memo_ok_ && delta == col_memo_d_)) {
-            if (!sums_cached(delta, col_deg_, col_half_)) {
-                // An offset no step node has (a grid output): evaluated directly, not cached.
+            // At a node of the step: from its kernel sums (the collocation's own values); elsewhere
+            // (grid outputs, event functions, refined maxima) directly over the modes, not cached.
+            // Which of the two is decided by the offset alone, never by what a cache happens to
+            // hold: the samples of an ensemble share the caches, and a sample's results must not
+            // depend on the samples before it.
+            if (!col_is_node(delta)) {
                 col_direct(delta);
                 return theta ? col_memo_t_ : col_memo_p_;
             }
@@ -709,7 +716,15 @@ private:
     bool col_set_ = false;
     double col_h_ = 0.0;
     int col_deg_ = 0;
-    bool col_half_ = false;  // the step's flux is a polynomial in √(u/col_h_)
+    bool col_half_ = false;
+    int col_nn_ = 0;
+    std::array<double, kMaxBk> col_nodes_{};  // the step's node offsets, canonical
+    bool col_is_node(double delta) const {
+        const double d = canonical_delta(delta);
+        for (int i = 0; i < col_nn_; ++i)
+            if (col_nodes_[static_cast<std::size_t>(i)] == d) return true;
+        return false;
+    }  // the step's flux is a polynomial in √(u/col_h_)
     std::array<double, kMaxBk> col_c_{};
 
     bool in_post(double t) const { return has_post_ && t >= t_prev_ && t < t_cur_; }
@@ -876,11 +891,6 @@ private:
         auto& q = sums_ptr(delta, half);
         if (!q) q = std::make_unique<KernelSums>();
         return *q;
-    }
-    bool sums_cached(double delta_in, int deg, bool half) const {
-        const double delta = canonical_delta(delta_in);
-        const auto& q = sums_ptr(delta, half);
-        return q && q->delta == delta && q->deg == deg && q->half == half;
     }
     // The sums for p and θ (both are kept) in the basis α_m = m or m/2 (half).
     const KernelSums& kernel_sums(double delta_in, int deg, bool half) const {

@@ -268,7 +268,8 @@ private:
     bool col_prev_ok_ = false;
     bool colloc_ = false;
     double crtol_ = 1e-7, catol_ = 1e-9;  // the collocation step's tolerances (solver.colloc_rtol)
-    double q_last_ = 0.0;  // the flux at the end of the last collocation step (0 before τ = 0)
+    double q_last_ = 0.0;
+    std::array<double, 16> node_dt_{};  // the node offsets of the step col_ holds (for the coupling)  // the flux at the end of the last collocation step (0 before τ = 0)
     std::array<double, 16> cut_c_{};
     std::vector<double> cut_s_;
     const DenseOut* dn_ = nullptr;
@@ -1493,7 +1494,8 @@ Hit Driver::col_advance(double tmax, bool events_on) {
         for (int i = 0; i < n; ++i) y1_[static_cast<std::size_t>(i)] = col_.y(nodes - 1)[i];
         // The coupling answers in-step pressures and temperatures for this step's flux polynomial.
         auto Qf = [&](double tau) { return col_.flux(tau); };
-        cpl_->set_step_flux(h, nodes - 1, col_.qc.data(), sq);
+        for (int i = 0; i < nodes; ++i) node_dt_[static_cast<std::size_t>(i)] = col_.node_dt(i);
+        cpl_->set_step_flux(h, nodes - 1, col_.qc.data(), sq, node_dt_.data(), nodes);
         double se = kInf;
         const std::size_t nmarks = marks_.size();
         if (events_on) hit = rk_find_event(t, t + h, phiref, se);
@@ -1515,7 +1517,8 @@ Hit Driver::col_advance(double tmax, bool events_on) {
             ++R_.work.steps;
             if (col_step(t, y_.data(), f0_.data(), Q0, se, sq, phiref, err2) && err2 <= 1.0) {
                 marks_.resize(nmarks);
-                cpl_->set_step_flux(se, nodes - 1, col_.qc.data(), sq);
+                for (int i = 0; i < nodes; ++i) node_dt_[static_cast<std::size_t>(i)] = col_.node_dt(i);
+                cpl_->set_step_flux(se, nodes - 1, col_.qc.data(), sq, node_dt_.data(), nodes);
                 double se2 = kInf;
                 const Hit hit2 = rk_find_event(t, t + 1.001 * se, phiref, se2);
                 if (failed_) {
@@ -1532,7 +1535,8 @@ Hit Driver::col_advance(double tmax, bool events_on) {
             if (!redone) {  // the original step and its event (found again, with its marks)
                 col_ = col_keep_;
                 marks_.resize(nmarks);
-                cpl_->set_step_flux(h, nodes - 1, col_.qc.data(), sq);
+                for (int i = 0; i < nodes; ++i) node_dt_[static_cast<std::size_t>(i)] = col_.node_dt(i);
+                cpl_->set_step_flux(h, nodes - 1, col_.qc.data(), sq, node_dt_.data(), nodes);
                 hit = rk_find_event(t, t + h, phiref, se);
             }
         }
@@ -1552,7 +1556,7 @@ Hit Driver::col_advance(double tmax, bool events_on) {
                 const double r = sq ? std::sqrt(se / hs) : se / hs;
                 double f = 1.0;
                 for (int m = 0; m < nodes; ++m, f *= r) cut_c_[static_cast<std::size_t>(m)] = col_.qc[static_cast<std::size_t>(m)] * f;
-                cpl_->set_step_flux(se, nodes - 1, cut_c_.data(), sq);
+                cpl_->set_step_flux(se, nodes - 1, cut_c_.data(), sq, node_dt_.data(), nodes);
                 cut_s_.assign(1, 0.0);
                 for (int i = 1; i < nodes && col_.node_dt(i) < se; ++i) cut_s_.push_back(col_.node_dt(i) / se);
                 cut_s_.push_back(1.0);

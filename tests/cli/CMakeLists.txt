@@ -13,6 +13,11 @@ add_test(NAME "cli: estimate with x out of range exits 2"
          COMMAND sh -c "$<TARGET_FILE:tribomc> estimate --x 3; test $? -eq 2")
 add_test(NAME "cli: solve of a failing sample exits 3 with its reason"
          COMMAND sh -c "$<TARGET_FILE:tribomc> solve ${_scene} --set solver.max_events=10 --json > fail.json; rc=$?; test $rc -eq 3 && grep -q event_cap fail.json")
+set(_fig3 ${CMAKE_SOURCE_DIR}/ensembles/paper-fig3.toml)
+add_test(NAME "cli: solve --repeat times warm repeats, each bit-identical to the first (heat and wear)"
+         COMMAND sh -c "$<TARGET_FILE:tribomc> solve ${_fig3} --set model.kw=0.01 --repeat 4 --json | ${_py} -c \"import json,sys; w = json.load(sys.stdin)['work']; assert 0 < w['wall_seconds_warm'] < 1, w; print('ok', w)\" && $<TARGET_FILE:tribomc> solve ${_fig3} --repeat 0; test $? -eq 2")
+set_tests_properties("cli: solve --repeat times warm repeats, each bit-identical to the first (heat and wear)"
+  PROPERTIES LABELS cli WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
 set_tests_properties("cli: solve --json prints one JSON object with the contract's fields"
   "cli: solve with an out-of-range --set exits 2 naming the key"
   "cli: solve writes a trajectory HDF5 file with --out"

@@ -5,6 +5,7 @@
 // The 10^4 horizon is tagged [long].
 #include <catch2/catch.hpp>
 #include <cmath>
+#include <cstring>
 #include <string>
 #include <vector>
 
@@ -154,4 +155,32 @@ TEST_CASE("heat hard: horizon tau = 1e4", "[heat][hard][long]") {
     pr.outputs.grid_points = 1001;
     const auto r = both(pr);
     CHECK(r.modal.scalars.p_final > 1.0);
+}
+
+TEST_CASE("heat hard: a sample's result does not depend on the samples solved before it", "[heat][hard]") {
+    // The samples of an ensemble with the same heat parameters share the kernel and its caches
+    // (heat_coupling.cpp KernelShared): a sample solved first, after others, and again must agree
+    // bit for bit — with wear too, where the event search evaluates the contact expression
+    // between the nodes. (Figure 3 with wear: when a cached kernel sum decided how an offset
+    // between nodes was evaluated, the repeat's p differed in its last bits.)
+    auto a = fig3(0.01);
+    auto other = a;
+    other.params.k = 0.9;  // the same heat parameters: the same shared kernel
+    other.params.kw = 0.003;
+    const auto r1 = solver::solve(a);
+    const auto ro = solver::solve(other);
+    const auto r2 = solver::solve(a);
+    REQUIRE(r1.ok());
+    REQUIRE(ro.ok());
+    REQUIRE(r2.ok());
+    auto same = [](const std::vector<double>& x, const std::vector<double>& y) {
+        return x.size() == y.size() && (x.empty() || std::memcmp(x.data(), y.data(), x.size() * sizeof(double)) == 0);
+    };
+    CHECK(same(r1.series.p, r2.series.p));
+    CHECK(same(r1.series.theta, r2.series.theta));
+    CHECK(same(r1.series.wear, r2.series.wear));
+    CHECK(same(r1.series.v, r2.series.v));
+    REQUIRE(r1.events.size() == r2.events.size());
+    for (std::size_t i = 0; i < r1.events.size(); ++i) CHECK(std::memcmp(&r1.events[i].tau, &r2.events[i].tau, sizeof(double)) == 0);
+    CHECK(std::memcmp(&r1.scalars.theta_max, &r2.scalars.theta_max, sizeof(double)) == 0);
 }

@@ -65,8 +65,11 @@ public:
     /// The collocation path's flux on the step from the current step start: Q̂(u) = Σ_{m≤deg}
     /// c_m·(u/h)^{α_m} (α_m as in thermal_affine). contact() and theta() within (t0, t0 + h] then
     /// answer for it, and the next accept_step(t0, t0 + h, …) advances the heat states with it.
-    /// Default: nothing.
-    virtual void set_step_flux(double /*h*/, int /*deg*/, const double* /*c*/, bool /*half*/ = false) {}
+    /// nodes (n offsets from t0): the step's collocation nodes, where contact() and theta() come from
+    /// the same kernel sums as thermal_affine (the collocation's own values); elsewhere they are
+    /// summed over the modes directly. Default: nothing.
+    virtual void set_step_flux(double /*h*/, int /*deg*/, const double* /*c*/, bool /*half*/ = false,
+                               const double* /*nodes*/ = nullptr, int /*n*/ = 0) {}
     /// Largest stable/accurate step the coupling allows (e.g. 3/λ of the fastest ODE mode), or +inf.
     virtual double max_step() const;
     /// Step-size ladder: if n > 0 the RK path rounds its proposed step down to a power 2^(k/n)
