@@ -388,8 +388,8 @@ def event_err(ev, ref):
     return max((abs(a[0] - b[0]) for a, b in zip(ev, refk)), default=0.0)
 
 
-def run_cpp(exe, scene, sets):
-    cmd = [exe, "solve", scene, "--json"]
+def run_cpp(exe, scene, sets, extra=()):
+    cmd = [exe, "solve", scene, "--json"] + list(extra)
     for s in sets:
         cmd += ["--set", s]
     r = subprocess.run(cmd, capture_output=True, text=True)
@@ -408,6 +408,10 @@ def main():
     ap.add_argument("--rtol", type=float, default=1e-8)
     ap.add_argument("--method", default="Radau")
     ap.add_argument("--repeats", type=int, default=3, help="C++ runs for the median wall time")
+    ap.add_argument("--warm", type=int, default=30,
+                    help="solves in one tribomc process for the warm per-sample time (solve --repeat)")
+    ap.add_argument("--cpp-set", action="append", default=[],
+                    help="a scene override for the timed C++ run only (e.g. solver.colloc_rtol=1e-5)")
     ap.add_argument("--target", type=float, default=None,
                     help="with --scan: pick the loosest setting whose p and theta errors are <= TARGET "
                          "(e.g. 1e-6, the issue's accuracy) instead of <= the C++ default's errors")
@@ -483,15 +487,19 @@ def main():
               f"(p {target[0]:.2e}, theta {target[1]:.2e}): points {N}, rtol {rtol:g}")
     else:
         N, rtol = a.points, a.rtol
-    # One run of both, back to back.
+    # One run of both, back to back: the C++ cold (the first sample of a process) and warm (the
+    # median of solves 2..W in one process, what an ensemble pays per sample, `solve --repeat W`).
     r = one(N, rtol)
-    c = run_cpp(a.tribomc, scene, sets)
-    ratio = r["wall_s"] / c["work"]["wall_seconds"]
+    csets = sets + list(a.cpp_set)
+    c = run_cpp(a.tribomc, scene, csets, ["--repeat", str(max(2, a.warm))])
+    cerr = (norm(c["series"]["p"], ref["series"]["p"]), norm(c["series"]["theta"], ref["series"]["theta"]))
+    cold, warm = c["work"]["wall_seconds"], c["work"]["wall_seconds_warm"]
     print(f"scipy {a.method} points {N} rtol {rtol:g}: err p {r['err_p']:.3e}, theta {r['err_theta']:.3e}, "
           f"events {r['err_events']:.3e}, wall {r['wall_s']:.3f} s, cpu {r['cpu_s']:.3f} s, nfev {r['nfev']}, "
           f"njev {r['njev']}, nlu {r['nlu']}")
-    print(f"C++ default in the same run: wall {c['work']['wall_seconds']:.4f} s")
-    print(f"speed ratio scipy/C++ = {ratio:.0f}")
+    print(f"C++ {' '.join(a.cpp_set) or 'default'} in the same run: err p {cerr[0]:.3e}, theta {cerr[1]:.3e}; "
+          f"wall {cold:.4f} s cold (the process's first sample), {warm:.5f} s warm (median of solves 2..{max(2, a.warm)})")
+    print(f"speed ratio scipy/C++ = {r['wall_s'] / cold:.0f} cold, {r['wall_s'] / warm:.0f} warm")
 
 
 if __name__ == "__main__":
