@@ -44,6 +44,16 @@ solver::Problem first_flight(double gamma1, int nodes, double h) {
     return pr;
 }
 
+// The first flight with heat (γ1 = 0.2) by modal M = 400 on the DOP853 step at rtol 1e-13.
+solver::SampleResult first_flight_reference() {
+    auto ref = first_flight(0.2, 8, 0.0);
+    ref.solver.heat_step = solver::HeatStep::RK;
+    ref.solver.modes = 400;
+    ref.solver.rtol = 1e-13;
+    ref.solver.atol = 1e-15;
+    return solver::solve(ref);
+}
+
 double max_abs_diff(const std::vector<double>& a, const std::vector<double>& b) {
     double e = 0.0;
     for (std::size_t i = 0; i < a.size(); ++i) e = std::max(e, std::fabs(a[i] - b[i]));
@@ -188,12 +198,7 @@ TEST_CASE("collocation: a flux jump limits uniform steps to order 5/2 (the tau^{
     // The step load switches the flux on at τ = 0: p − h_U ~ τ^{3/2}, v ~ τ^{5/2}. With uniform steps
     // the first step's error is O(h^{5/2}) and sets the rate (measured 2.49–2.51 in p, θ and v from
     // h = 0.05 on); the adaptive steps grade towards the jump instead (test below).
-    auto ref = first_flight(0.2, 8, 0.0);
-    ref.solver.heat_step = solver::HeatStep::RK;
-    ref.solver.modes = 400;
-    ref.solver.rtol = 1e-13;
-    ref.solver.atol = 1e-15;
-    const auto r = solver::solve(ref);
+    const auto r = first_flight_reference();
     REQUIRE(r.ok());
     std::vector<double> ep, ev;
     for (double h : {0.05, 0.025, 0.0125}) {
@@ -217,12 +222,7 @@ TEST_CASE("collocation: the first step in sqrt(tau) after the flux jump", "[heat
     // the reference's own accuracy (measured p 3.2e-13, v 1.9e-12, θ 3.7e-13, flat down to
     // h = 0.00625), where the plain first step errs by p 4.2e-9, v 5.9e-8, θ 1.2e-8 and converges
     // at the 5/2 rate of the test above.
-    auto ref = first_flight(0.2, 8, 0.0);
-    ref.solver.heat_step = solver::HeatStep::RK;
-    ref.solver.modes = 400;
-    ref.solver.rtol = 1e-13;
-    ref.solver.atol = 1e-15;
-    const auto r = solver::solve(ref);
+    const auto r = first_flight_reference();
     REQUIRE(r.ok());
     double e[2][3];
     for (bool sq : {false, true}) {
