@@ -319,10 +319,13 @@ struct KernelShared {
 class KernelCoupling final : public Coupling {
     // (declared first: the references below are bound to its parts)
     std::shared_ptr<KernelShared> S_;
-    std::vector<double>&slam_, &swp_, &swt_;
+    std::vector<double>& slam_;
+    std::vector<double>& swp_;
+    std::vector<double>& swt_;
     FastModes& F_;
     int& jpow_;
-    std::vector<double>&Wp_, &Wt_;
+    std::vector<double>& Wp_;
+    std::vector<double>& Wt_;
     std::vector<std::unique_ptr<KernelSums>>& sums_;
     std::vector<Prop>& props_;
     std::vector<Decays>& decays_;

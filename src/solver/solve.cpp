@@ -264,12 +264,14 @@ private:
         std::vector<double> W;
     };
     std::array<WEntry, 64> wcache_;  // the collocation's thermal weights per step size
-    ColStep col_, col_prev_, col_keep_;  // col_keep_: a step while it is redone to an event  // the step being taken, and the last accepted one (its predictor)
+    // the step being taken, the last accepted one (its predictor), and a step while it is redone
+    // to end at an event
+    ColStep col_, col_prev_, col_keep_;
     bool col_prev_ok_ = false;
     bool colloc_ = false;
     double crtol_ = 1e-7, catol_ = 1e-9;  // the collocation step's tolerances (solver.colloc_rtol)
-    double q_last_ = 0.0;
-    std::array<double, 16> node_dt_{};  // the node offsets of the step col_ holds (for the coupling)  // the flux at the end of the last collocation step (0 before τ = 0)
+    double q_last_ = 0.0;               // the flux at the end of the last collocation step (0 before τ = 0)
+    std::array<double, 16> node_dt_{};  // the node offsets of the step col_ holds (for the coupling)
     std::array<double, 16> cut_c_{};
     std::vector<double> cut_s_;
     const DenseOut* dn_ = nullptr;
