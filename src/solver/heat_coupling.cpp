@@ -504,7 +504,7 @@ public:
         // the quasi-static tail adds qp·Q̂(Δ).
         if (deg >= kMaxBk) throw std::invalid_argument("thermal_affine: degree " + std::to_string(deg));
         double r = 1.0;
-        const double x = half ? std::sqrt(delta / hs) : delta / hs;
+        const double x = detail::basis_x(half, delta / hs);
         if (F_.n == 0 || !(delta > 0.0)) {
             if (coef)
                 for (int m = 0; m <= deg; ++m, r *= x) coef[m] = qp_ * r;
@@ -576,7 +576,7 @@ private:
             const KernelSums& S = kernel_sums(delta, col_deg_, col_half_);
             double vp = 0.0, vt = 0.0;
             free_response2(S, vp, vt);
-            const double x = col_half_ ? std::sqrt(delta / col_h_) : delta / col_h_;
+            const double x = detail::basis_x(col_half_, delta / col_h_);
             double r = 1.0;
             for (int m = 0; m <= col_deg_; ++m, r *= x) {
                 const double c = r * col_c_[static_cast<std::size_t>(m)];
@@ -600,7 +600,7 @@ private:
         const int deg = col_deg_, n = F_.n;
         const bool half = col_half_;
         std::array<double, kMaxBk> ch{};
-        const double x = half ? std::sqrt(delta / col_h_) : delta / col_h_;
+        const double x = detail::basis_x(half, delta / col_h_);
         double r = 1.0, qsum = 0.0;
         for (int m = 0; m <= deg; ++m, r *= x) {
             ch[static_cast<std::size_t>(m)] = col_c_[static_cast<std::size_t>(m)] * r;

@@ -103,7 +103,9 @@ inline const PsiTables& psi_tables() {
     static const PsiTables t;
     return t;
 }
-inline double alpha_of(bool half, int m) { return half ? 0.5 * m : static_cast<double>(m); }
+// The basis variable for an offset ratio Δ/hs: the flux basis is x^m, x = Δ/hs or √(Δ/hs) (half),
+// i.e. (Δ/hs)^{α_m}.
+inline double basis_x(bool half, double ratio) { return half ? std::sqrt(ratio) : ratio; }
 
 // ψ_{α_m}(x), m = 0..deg, of one mode (out), and e^{−x} (*e).
 inline void psi_mode(double x, bool half, int deg, double* out, double* e) {

@@ -1494,10 +1494,14 @@ Hit Driver::col_advance(double tmax, bool events_on) {
         if (t == t_start && t_start > 0.0) h_evt_ = first_rejected ? h : 1.5 * h;
         first_try = false;
         for (int i = 0; i < n; ++i) y1_[static_cast<std::size_t>(i)] = col_.y(nodes - 1)[i];
-        // The coupling answers in-step pressures and temperatures for this step's flux polynomial.
         auto Qf = [&](double tau) { return col_.flux(tau); };
-        for (int i = 0; i < nodes; ++i) node_dt_[static_cast<std::size_t>(i)] = col_.node_dt(i);
-        cpl_->set_step_flux(h, nodes - 1, col_.qc.data(), sq, node_dt_.data(), nodes);
+        // The coupling answers in-step pressures and temperatures for the flux polynomial c of the
+        // step col_ holds, over length len, with that step's node offsets.
+        auto hand_flux = [&](double len, const double* c) {
+            for (int i = 0; i < nodes; ++i) node_dt_[static_cast<std::size_t>(i)] = col_.node_dt(i);
+            cpl_->set_step_flux(len, nodes - 1, c, sq, node_dt_.data(), nodes);
+        };
+        hand_flux(h, col_.qc.data());
         double se = kInf;
         const std::size_t nmarks = marks_.size();
         if (events_on) hit = rk_find_event(t, t + h, phiref, se);
@@ -1505,7 +1509,6 @@ Hit Driver::col_advance(double tmax, bool events_on) {
             commit(t, y_.data());
             return {};
         }
-        double hs = h;  // the length of the step col_ holds
         if (hit.kind != HitKind::None && se > 0.0 && se < h && !(o_.fixed_step > 0.0)) {
             // The step is redone to end at the event: on the dense output (stage order n) inside a
             // long step the state at the event, and through the impact map everything after it,
@@ -1519,8 +1522,7 @@ Hit Driver::col_advance(double tmax, bool events_on) {
             ++R_.work.steps;
             if (col_step(t, y_.data(), f0_.data(), Q0, se, sq, phiref, err2) && err2 <= 1.0) {
                 marks_.resize(nmarks);
-                for (int i = 0; i < nodes; ++i) node_dt_[static_cast<std::size_t>(i)] = col_.node_dt(i);
-                cpl_->set_step_flux(se, nodes - 1, col_.qc.data(), sq, node_dt_.data(), nodes);
+                hand_flux(se, col_.qc.data());
                 double se2 = kInf;
                 const Hit hit2 = rk_find_event(t, t + 1.001 * se, phiref, se2);
                 if (failed_) {
@@ -1529,7 +1531,6 @@ Hit Driver::col_advance(double tmax, bool events_on) {
                 }
                 if (hit2.kind != HitKind::None) {
                     hit = hit2;
-                    hs = se;
                     se = se2;
                     redone = true;
                 }
@@ -1537,8 +1538,7 @@ Hit Driver::col_advance(double tmax, bool events_on) {
             if (!redone) {  // the original step and its event (found again, with its marks)
                 col_ = col_keep_;
                 marks_.resize(nmarks);
-                for (int i = 0; i < nodes; ++i) node_dt_[static_cast<std::size_t>(i)] = col_.node_dt(i);
-                cpl_->set_step_flux(h, nodes - 1, col_.qc.data(), sq, node_dt_.data(), nodes);
+                hand_flux(h, col_.qc.data());
                 hit = rk_find_event(t, t + h, phiref, se);
             }
         }
@@ -1555,10 +1555,10 @@ Hit Driver::col_advance(double tmax, bool events_on) {
             col_.all_off(se, ye_.data());
             yb = ye_.data();
             if (se > 0.0) {
-                const double r = sq ? std::sqrt(se / hs) : se / hs;
+                const double r = col_.sig(se);  // the basis variable of the held step at the event
                 double f = 1.0;
                 for (int m = 0; m < nodes; ++m, f *= r) cut_c_[static_cast<std::size_t>(m)] = col_.qc[static_cast<std::size_t>(m)] * f;
-                cpl_->set_step_flux(se, nodes - 1, cut_c_.data(), sq, node_dt_.data(), nodes);
+                cpl_->set_step_flux(se, nodes - 1, cut_c_.data(), sq, node_dt_.data(), nodes);  // the held step's nodes
                 cut_s_.assign(1, 0.0);
                 for (int i = 1; i < nodes && col_.node_dt(i) < se; ++i) cut_s_.push_back(col_.node_dt(i) / se);
                 cut_s_.push_back(1.0);
