@@ -158,6 +158,7 @@ struct StepCache {
     std::array<double, kMaxDeg + 1> c{};   // Q̂ in σ = Δ/hs
     int jx = 0;                            // j < jx: φ-function path; j ≥ jx: transient + particular
     int jhi = 0;                           // transients alive for j ∈ [jx, jhi)
+    int dn = 0;                            // d_j is set for j ∈ [jx, dn)
     std::vector<double> d;                 // d_j = a_j(t0) − s_j(0), j ≥ jx
     std::array<double, kMaxDeg + 1> Pp{}, Pt{};  // Σ_j w_j s_j as a polynomial in σ
     double sum_p0 = 0.0, sum_t0 = 0.0;     // Σ w_j a_j(t0)
@@ -172,6 +173,27 @@ struct StepCache {
     }
 
     void build(const FastModes& F, const std::vector<double>& a0, double t0_, double hs_, int deg_, const double* coef) {
+        build_poly(F, t0_, hs_, deg_, coef);
+        sum_p0 = sum_t0 = 0.0;
+        for (int j = F.n; j-- > 0;) {
+            sum_p0 += F.wp[static_cast<std::size_t>(j)] * a0[static_cast<std::size_t>(j)];
+            sum_t0 += F.wt[static_cast<std::size_t>(j)] * a0[static_cast<std::size_t>(j)];
+        }
+        ensure_d(F, a0, F.n);
+        jhi = jx;
+        for (int j = F.n; j-- > jx;) {
+            const double w = std::max(std::fabs(F.wp[static_cast<std::size_t>(j)]), std::fabs(F.wt[static_cast<std::size_t>(j)]));
+            if (w * std::fabs(d[static_cast<std::size_t>(j)]) > kNegligible) {
+                jhi = j + 1;
+                break;
+            }
+        }
+    }
+
+    // The step's flux, the split jx and the particular solutions' sum Pp, Pt; no transient yet
+    // (ensure_d), jhi = all modes. The collocation path's outputs need the transients only of
+    // the modes alive at their offsets, a few of the ~140.
+    void build_poly(const FastModes& F, double t0_, double hs_, int deg_, const double* coef) {
         t0 = t0_;
         hs = hs_ > 0.0 ? hs_ : 1.0;
         deg = deg_;
@@ -193,40 +215,16 @@ struct StepCache {
             if (sz <= 10.0 * cmax) break;
             ++jx;
         }
-        d.assign(static_cast<std::size_t>(F.n), 0.0);
-        sum_p0 = sum_t0 = 0.0;
-        for (int j = F.n; j-- > 0;) {
-            sum_p0 += F.wp[static_cast<std::size_t>(j)] * a0[static_cast<std::size_t>(j)];
-            sum_t0 += F.wt[static_cast<std::size_t>(j)] * a0[static_cast<std::size_t>(j)];
-        }
-        jhi = jx;
-        if (jx < F.n) {
-            // d_j = a_j(t0) − s_j(0), s_j(0) = Σ_m (−1)^m m!·c_m·u^m / λ (Horner in u = 1/(λ·hs)),
-            // mode-parallel
-            const int n = F.n - jx;
-            const Eigen::Map<const Eigen::ArrayXd> lam(F.lam.data() + jx, n), a(a0.data() + jx, n);
-            Eigen::Map<Eigen::ArrayXd> dv(d.data() + jx, n);
-            if (u_.size() < F.n) u_.resize(F.n);
-            auto u = u_.head(n);
-            u = (lam * hs).inverse();
-            dv.setConstant(fact(deg) * c[static_cast<std::size_t>(deg)]);
-            for (int m = deg; m-- > 0;) dv = dv * (-u) + fact(m) * c[static_cast<std::size_t>(m)];
-            dv = a - dv / lam;
-            for (int j = F.n; j-- > jx;) {
-                const double w = std::max(std::fabs(F.wp[static_cast<std::size_t>(j)]), std::fabs(F.wt[static_cast<std::size_t>(j)]));
-                if (w * std::fabs(d[static_cast<std::size_t>(j)]) > kNegligible) {
-                    jhi = j + 1;
-                    break;
-                }
-            }
-        }
+        if (d.size() < static_cast<std::size_t>(F.n)) d.assign(static_cast<std::size_t>(F.n), 0.0);
+        dn = jx;
+        jhi = F.n;
         // Σ_{j≥jx} w_j s_j(σ) = Σ_m (−1)^m G_m·d^mQ̂/dσ^m, G_m = Ŝ_{m+1}[jx]/(λ_jx·(λ_jx·hs)^m).
         Pp.fill(0.0);
         Pt.fill(0.0);
         if (jx < F.n) {
             const double lJ = F.lam[static_cast<std::size_t>(jx)], r = 1.0 / (lJ * hs);
-            for (int m = 0; m <= deg; ++m) {
-                const double sg = (m % 2 ? -1.0 : 1.0) * std::pow(r, m) / lJ;  // once per step
+            double sg = 1.0 / lJ;  // (−r)^m/λ_jx
+            for (int m = 0; m <= deg; ++m, sg *= -r) {
                 const double gp = sg * F.sp(m + 1, jx), gt = sg * F.st(m + 1, jx);
                 for (int i = 0; i + m <= deg; ++i) {
                     const double f = c[static_cast<std::size_t>(i + m)] * fact(i + m) / fact(i);
@@ -236,6 +234,22 @@ struct StepCache {
             }
         }
         valid = true;
+    }
+
+    // d_j = a_j(t0) − s_j(0) for jx ≤ j < jend, s_j(0) = Σ_m (−1)^m m!·c_m·u^m / λ (Horner in
+    // u = 1/(λ·hs)), mode-parallel, for the modes not yet done.
+    void ensure_d(const FastModes& F, const std::vector<double>& a0, int jend) {
+        if (jend <= dn) return;
+        const int n = jend - dn;
+        const Eigen::Map<const Eigen::ArrayXd> lam(F.lam.data() + dn, n), a(a0.data() + dn, n);
+        Eigen::Map<Eigen::ArrayXd> dv(d.data() + dn, n);
+        if (u_.size() < F.n) u_.resize(F.n);
+        auto u = u_.head(n);
+        u = (lam * hs).inverse();
+        dv.setConstant(fact(deg) * c[static_cast<std::size_t>(deg)]);
+        for (int m = deg; m-- > 0;) dv = dv * (-u) + fact(m) * c[static_cast<std::size_t>(m)];
+        dv = a - dv / lam;
+        dn = jend;
     }
 
     // Σ_j wp_j·a_j(t0 + Δ) and Σ_j wt_j·a_j(t0 + Δ) in one pass (the outputs ask for p and θ at
@@ -530,6 +544,7 @@ public:
         for (int m = 0; m <= deg; ++m) col_c_[static_cast<std::size_t>(m)] = c[m];
         col_set_ = true;
         col_memo_ok_ = false;
+        col_pc_ok_ = false;
     }
 
     double max_step() const override { return max_step_; }
@@ -592,6 +607,17 @@ private:
     }
     mutable bool col_memo_ok_ = false;
     mutable double col_memo_d_ = 0.0, col_memo_p_ = 0.0, col_memo_t_ = 0.0;
+    // The particular form of the step's response (integer basis), built at the first in-step
+    // output after set_step_flux.
+    const StepCache& col_particular() const {
+        if (!col_pc_ok_) {
+            col_pc_.build_poly(F_, t_cur_, col_h_, col_deg_, col_c_.data());
+            col_pc_ok_ = true;
+        }
+        return col_pc_;
+    }
+    mutable StepCache col_pc_;
+    mutable bool col_pc_ok_ = false;
     // p's and θ's thermal parts at Δ for the step's flux polynomial in one pass over the modes,
     // without the per-power kernel sums: per mode the response u_j = e^{−λΔ}a_j + Δ·Σ_m ĉ_m·m!·φ_{m+1}
     // (ĉ_m = c_m·(Δ/h)^m), then two dot products (the same quantities as kernel_sums +
@@ -607,8 +633,14 @@ private:
             qsum += ch[static_cast<std::size_t>(m)];
         }
         double vp = qp_ * qsum, vt = qt_ * qsum;  // quasi-static feed-through of Q̂(Δ)
-        const int jdead = F_.first_at_least(kDead / delta);
-        const int j1 = std::min(jpow_, F_.first_at_least(1.0 / delta));
+        // The modes j ≥ jx (λ·h large enough, see StepCache::build; the flux a polynomial in u/h):
+        // the transient e^{−λΔ}·d_j plus the particular solution, summed over the modes once per
+        // step as a polynomial in Δ/h (col_particular). ~4× fewer operations than the
+        // recurrences per output, and exact for the same polynomial flux.
+        const StepCache* pc = half ? nullptr : &col_particular();
+        const int jx = pc ? pc->jx : n;
+        const int jdead = pc ? jx : F_.first_at_least(kDead / delta);
+        const int j1 = std::min({jpow_, F_.first_at_least(1.0 / delta), jx});
         if (j1 > 0) {
             // λΔ < 1: the polynomial part from the static prefix power sums, the decay directly
             const std::size_t st = static_cast<std::size_t>(jpow_ + 1), J = static_cast<std::size_t>(j1);
@@ -646,7 +678,27 @@ private:
             vp += (wp * u).sum();
             vt += (wt * u).sum();
         }
-        if (jdead < n) {  // λΔ ≥ 40
+        if (pc) {
+            const double sigma = delta / col_h_;
+            double sp = 0.0, stt = 0.0;
+            for (int k = deg; k >= 0; --k) {
+                sp = sp * sigma + pc->Pp[static_cast<std::size_t>(k)];
+                stt = stt * sigma + pc->Pt[static_cast<std::size_t>(k)];
+            }
+            vp += sp;
+            vt += stt;
+            const int jend = std::max(jx, F_.first_at_least(kDead / delta));
+            if (jend > jx) {
+                col_pc_.ensure_d(F_, a_, jend);
+                const int nt = jend - jx;
+                const Eigen::Map<const Eigen::ArrayXd> lam(F_.lam.data() + jx, nt), dv(pc->d.data() + jx, nt),
+                    wp(F_.wp.data() + jx, nt), wt(F_.wt.data() + jx, nt);
+                auto u = us_.head(nt);
+                u = dv * (-(lam * delta)).exp();
+                vp += (wp * u).sum();
+                vt += (wt * u).sum();
+            }
+        } else if (jdead < n) {  // λΔ ≥ 40
             std::array<double, kMaxBk> sp{}, stt{};
             dead_sums(jdead, delta, deg, half, sp, stt);
             for (int k = 0; k <= deg; ++k) {
@@ -712,6 +764,7 @@ private:
         has_post_ = false;
         col_set_ = false;
         col_memo_ok_ = false;
+        col_pc_ok_ = false;
         sum_p_ = (Eigen::Map<const Eigen::ArrayXd>(F_.wp.data(), n) * av).sum();
         sum_t_ = (Eigen::Map<const Eigen::ArrayXd>(F_.wt.data(), n) * av).sum();
         pow_ok_ = 0;
