@@ -909,28 +909,43 @@ Hit Driver::rk_find_event(double ta, double tb, double phiref, double& te) {
     for (int j = 0; j <= kSub; ++j) ts[j] = hs * j;
     ts[kSub] = H;
 
-    // Candidate function g with g(l) < 0 ≤ g(r) at the event; crit: extra points (extrema) to insert.
-    auto scan = [&](auto&& g, const std::vector<double>& crit, HitKind kind, double level, int dir) {
+    // φ, v and v' at the sub-samples, once for all the scans of a slip step (the same values the
+    // dense output gives there: a scan's sub-sample values are unchanged).
+    double phs[kSub + 1], vs[kSub + 1], as[kSub + 1];
+    const bool subs = mode_ == Mode::Slip;
+    if (subs)
+        for (int j = 0; j <= kSub; ++j) {
+            phs[j] = dn_->off(0, ts[j]);
+            vs[j] = dn_->off(1, ts[j], &as[j]);
+        }
+    // Candidate function g with g(l) < 0 ≤ g(r) at the event; crit: extra points (extrema) to
+    // insert; gs(j): g at sub-sample j (or null: g(ts[j])).
+    auto scan = [&](auto&& g, const std::vector<double>& crit, HitKind kind, double level, int dir,
+                    auto&& gs) {
         // merge sub-sample points and critical points
         double pts[80];
-        bool is_crit[80];
+        int sub[80];  // the sub-sample index, or −1 for a critical point
         int n = 0;
         std::size_t ci = 0;
         for (int j = 0; j <= kSub; ++j) {
             while (ci < crit.size() && crit[ci] < ts[j] && n < 60) {
-                is_crit[n] = true;
+                sub[n] = -1;
                 pts[n++] = crit[ci++];
             }
-            is_crit[n] = false;
+            sub[n] = j;
             pts[n++] = ts[j];
         }
-        double l = pts[0], gl = g(l);
+        auto gat = [&](int k) {
+            if constexpr (std::is_same_v<std::decay_t<decltype(gs)>, std::nullptr_t>) return g(pts[k]);
+            else return sub[k] >= 0 ? gs(sub[k]) : g(pts[k]);
+        };
+        double l = pts[0], gl = gat(0);
         for (int j = 1; j < n; ++j) {
             const double r = pts[j];
             if (r <= l) continue;
             if (l >= te) return;
-            const double gr = g(r);
-            if (gl < 0.0 && is_crit[j] && std::fabs(gr) <= graze) {  // a touch at a turning point
+            const double gr = gat(j);
+            if (gl < 0.0 && sub[j] < 0 && std::fabs(gr) <= graze) {  // a touch at a turning point
                 if (r < te) {
                     te = r;
                     hit = {kind, level, dir};
@@ -961,9 +976,10 @@ Hit Driver::rk_find_event(double ta, double tb, double phiref, double& te) {
             const double v = dn_->off(1, t, &d);
             return derivative ? d : v;
         };
-        double l = ts[0], fl = f(l);
+        const double* fs = derivative ? as : vs;  // (slip steps only)
+        double l = ts[0], fl = fs[0];
         for (int j = 1; j <= kSub; ++j) {
-            const double r = ts[j], fr = f(r);
+            const double r = ts[j], fr = fs[j];
             if ((fl < 0.0 && fr >= 0.0) || (fl > 0.0 && fr <= 0.0)) {
                 const double s = fl < 0.0 ? 1.0 : -1.0;
                 int it = 0;
@@ -999,17 +1015,20 @@ Hit Driver::rk_find_event(double ta, double tb, double phiref, double& te) {
         zeros(false, zv_);
         zeros(true, za_);
         if (pr_.effects.impacts) {
-            scan([&](double t) { return (phiref - 1.0) + dn_->off(0, t); }, zv_, HitKind::StopPlus, 0, 0);
-            scan([&](double t) { return (-1.0 - phiref) - dn_->off(0, t); }, zv_, HitKind::StopMinus, 0, 0);
+            scan([&](double t) { return (phiref - 1.0) + dn_->off(0, t); }, zv_, HitKind::StopPlus, 0, 0,
+                 [&](int j) { return (phiref - 1.0) + phs[j]; });
+            scan([&](double t) { return (-1.0 - phiref) - dn_->off(0, t); }, zv_, HitKind::StopMinus, 0, 0,
+                 [&](int j) { return (-1.0 - phiref) - phs[j]; });
         }
         Level lv[2];
         const int nl = branch_levels(lv);
         for (int i = 0; i < nl; ++i) {
             const double lev = lv[i].level;
             const int d = lv[i].dir;
-            scan([&](double t) { return d * (dn_->off(1, t) - lev); }, za_, HitKind::Level, lev, d);
+            scan([&](double t) { return d * (dn_->off(1, t) - lev); }, za_, HitKind::Level, lev, d,
+                 [&](int j) { return d * (vs[j] - lev); });
         }
-        if (contact_varies) scan(contact_g, {}, open_ ? HitKind::ContactClose : HitKind::ContactOpen, 0, 0);
+        if (contact_varies) scan(contact_g, {}, open_ ? HitKind::ContactClose : HitKind::ContactOpen, 0, 0, nullptr);
         // turning points (maxima of φ) before the event, for the classifier
         for (double zt : zv_) {
             double d;
@@ -1018,7 +1037,7 @@ Hit Driver::rk_find_event(double ta, double tb, double phiref, double& te) {
         }
     } else if (mode_ == Mode::Stick) {
         if (pr_.effects.impacts)
-            scan([&](double t) { return (phiref - 1.0) + dn_->off(0, t); }, {}, HitKind::StopPlus, 0, 0);
+            scan([&](double t) { return (phiref - 1.0) + dn_->off(0, t); }, {}, HitKind::StopPlus, 0, 0, nullptr);
         if (!open_)
             scan(
                 [&](double t) {
@@ -1026,8 +1045,8 @@ Hit Driver::rk_find_event(double ta, double tb, double phiref, double& te) {
                     const double p = cpl_->contact(ta + t, b + 3, 0.0);
                     return std::fabs(w2_ * (phiref + b[0])) - m_.static_capacity() * std::max(p, 0.0);
                 },
-                {}, HitKind::Release, 0, 0);
-        if (contact_varies) scan(contact_g, {}, open_ ? HitKind::ContactClose : HitKind::ContactOpen, 0, 0);
+                {}, HitKind::Release, 0, 0, nullptr);
+        if (contact_varies) scan(contact_g, {}, open_ ? HitKind::ContactClose : HitKind::ContactOpen, 0, 0, nullptr);
     } else {
         if (!open_)
             scan(
@@ -1037,8 +1056,8 @@ Hit Driver::rk_find_event(double ta, double tb, double phiref, double& te) {
                     const double p = cpl_->contact(ta + t, b + 3, g);
                     return w2_ - fr_.Psi(0.0) * std::max(p, 0.0);
                 },
-                {}, HitKind::RestRelease, 0, 0);
-        if (contact_varies) scan(contact_g, {}, open_ ? HitKind::ContactClose : HitKind::ContactOpen, 0, 0);
+                {}, HitKind::RestRelease, 0, 0, nullptr);
+        if (contact_varies) scan(contact_g, {}, open_ ? HitKind::ContactClose : HitKind::ContactOpen, 0, 0, nullptr);
     }
     return hit;
 }
