@@ -96,6 +96,13 @@ LobattoTable::LobattoTable(int nodes) : n(nodes) {
         for (int i = 0; i < n; ++i)
             Asq[static_cast<std::size_t>(i * n + k)] = static_cast<double>(2.0L * sk * A[static_cast<std::size_t>(i * n + k)]);
     }
+    At.resize(static_cast<std::size_t>(n * n));
+    Asqt.resize(static_cast<std::size_t>(n * n));
+    for (int i = 0; i < n; ++i)
+        for (int k = 0; k < n; ++k) {
+            At[static_cast<std::size_t>(k * n + i)] = A[static_cast<std::size_t>(i * n + k)];
+            Asqt[static_cast<std::size_t>(k * n + i)] = Asq[static_cast<std::size_t>(i * n + k)];
+        }
 }
 
 const LobattoTable& lobatto(int nodes) {

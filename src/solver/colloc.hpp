@@ -24,6 +24,9 @@ struct LobattoTable {
     std::vector<double> w2;      // 2σ_k
     std::vector<double> Asq;     // A[i·n + k]·2σ_k
     std::vector<double> bhatsq;  // bhat[k]·2σ_k
+    // A and Asq transposed (At[k·n + i] = A[i·n + k]): the fixed-point update runs over the nodes i
+    // innermost, contiguous (vectorised).
+    std::vector<double> At, Asqt;
     // The interpolant through every node but n − 2, at node n − 2: Σ_k lomit[k]·f_k (lomit[n−2] = 0).
     // f_{n−2} minus it measures the interpolant's highest term (the flux polynomial's error).
     std::vector<double> lomit;

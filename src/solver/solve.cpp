@@ -1371,32 +1371,38 @@ bool Driver::col_step(double t, const double* y0, const double* f0, double Q0, d
         double d = dq / (catol_ + crtol_ * std::fabs(C.Q[static_cast<std::size_t>(n - 1)]) + qs);
         for (int c = 0; c < nc; ++c) inv[c] = 1.0 / (catol_ + crtol_ * std::fabs(C.Y[static_cast<std::size_t>((n - 1) * nc + c)]));
         const double* Fp = C.F.data();
-        const double* Am = (sq ? T.Asq : T.A).data();
-        // Y_i = y0 + h·Σ_k A_ik·F_k, with the component count a constant for the common cases
-        // (mechanics and ∫p, with or without wear): the inner loops then unroll (~1.7 M
-        // instructions a Figure 3 sample with a run-time count).
-        auto update = [&](auto ncc) {
-            constexpr int NC = decltype(ncc)::value;
-            const int m = NC > 0 ? NC : nc;
-            for (int i = 1; i < n; ++i) {
-                const double* Ai = Am + static_cast<std::size_t>(i * n);
-                double* yi = C.Y.data() + static_cast<std::size_t>(i * nc);
-                double acc[16] = {};
-                for (int k = 0; k < n; ++k) {
-                    const double a = Ai[k];
-                    const double* fk = Fp + k * m;
-                    for (int c = 0; c < m; ++c) acc[c] += a * fk[c];
-                }
+        const double* At = (sq ? T.Asqt : T.At).data();
+        // Y_i = y0 + h·Σ_k A_ik·F_k, accumulated over k in order for every (i, c), with the nodes i
+        // innermost over A's transpose (contiguous: vectorised), and the component and node counts
+        // constants for the common cases (mechanics and ∫p, with or without wear; 8 nodes).
+        auto update = [&](auto ncc, auto nnc) {
+            constexpr int NC = decltype(ncc)::value, NN = decltype(nnc)::value;
+            const int m = NC > 0 ? NC : nc, nn = NN > 0 ? NN : n;
+            double acc[16 * 16];  // acc[c·nn + i]
+            for (int c = 0; c < m * nn; ++c) acc[c] = 0.0;
+            for (int k = 0; k < nn; ++k) {
+                const double* atk = At + static_cast<std::size_t>(k * nn);
+                const double* fk = Fp + k * m;
                 for (int c = 0; c < m; ++c) {
-                    const double yn = y0[c] + h * acc[c];
+                    const double f = fk[c];
+                    double* ac = acc + c * nn;
+                    for (int i = 0; i < nn; ++i) ac[i] += atk[i] * f;
+                }
+            }
+            for (int i = 1; i < nn; ++i) {
+                double* yi = C.Y.data() + static_cast<std::size_t>(i * nc);
+                for (int c = 0; c < m; ++c) {
+                    const double yn = y0[c] + h * acc[c * nn + i];
                     d = std::max(d, std::fabs(yn - yi[c]) * inv[c]);
                     yi[c] = yn;
                 }
             }
         };
-        if (nc == 3) update(std::integral_constant<int, 3>{});
-        else if (nc == 4) update(std::integral_constant<int, 4>{});
-        else update(std::integral_constant<int, 0>{});
+        using I0 = std::integral_constant<int, 0>;
+        using I8 = std::integral_constant<int, 8>;
+        if (nc == 3 && n == 8) update(std::integral_constant<int, 3>{}, I8{});
+        else if (nc == 4 && n == 8) update(std::integral_constant<int, 4>{}, I8{});
+        else update(I0{}, I0{});
         if (!std::isfinite(d)) return false;
         converged = d <= 1e-3 || (it > 4 && d >= dprev && d <= 1e-1);  // the iteration's round-off floor
         if (it > 8 && d > 1e3 && d >= 0.5 * dprev) return false;          // not contracting: a smaller step
