@@ -529,7 +529,7 @@ public:
             for (int m = 0; m <= deg; ++m, r *= x) coef[m] = (delta * S.Bp[static_cast<std::size_t>(m)] + qp_) * r;
         if (!colloc_) return free_response(S, false);
         double fp, ft;
-        free_response2(S, fp, ft);
+        col_free(S, fp, ft);
         return fp;
     }
 
@@ -590,7 +590,7 @@ private:
             }
             const KernelSums& S = kernel_sums(delta, col_deg_, col_half_);
             double vp = 0.0, vt = 0.0;
-            free_response2(S, vp, vt);
+            col_free(S, vp, vt);
             const double x = detail::basis_x(col_half_, delta / col_h_);
             double r = 1.0;
             for (int m = 0; m <= col_deg_; ++m, r *= x) {
@@ -618,6 +618,27 @@ private:
     }
     mutable StepCache col_pc_;
     mutable bool col_pc_ok_ = false;
+    // The free responses (p and θ) at the node offsets of the steps from t_cur_ (a step, its
+    // redo, the cut at an event): each is asked by every node weight of a step and again by the
+    // outputs at the nodes. Valid until col_accept moves the states.
+    static constexpr int kFreeMemo = 32;
+    mutable std::array<double, kFreeMemo> fm_d_{}, fm_p_{}, fm_t_{};
+    mutable int fm_n_ = 0;
+    void col_free(const KernelSums& S, double& fp, double& ft) const {
+        for (int i = 0; i < fm_n_; ++i)
+            if (fm_d_[static_cast<std::size_t>(i)] == S.delta) {
+                fp = fm_p_[static_cast<std::size_t>(i)];
+                ft = fm_t_[static_cast<std::size_t>(i)];
+                return;
+            }
+        free_response2(S, fp, ft);
+        if (fm_n_ < kFreeMemo) {
+            fm_d_[static_cast<std::size_t>(fm_n_)] = S.delta;
+            fm_p_[static_cast<std::size_t>(fm_n_)] = fp;
+            fm_t_[static_cast<std::size_t>(fm_n_)] = ft;
+            ++fm_n_;
+        }
+    }
     // p's and θ's thermal parts at Δ for the step's flux polynomial in one pass over the modes,
     // without the per-power kernel sums: per mode the response u_j = e^{−λΔ}a_j + Δ·Σ_m ĉ_m·m!·φ_{m+1}
     // (ĉ_m = c_m·(Δ/h)^m), then two dot products (the same quantities as kernel_sums +
@@ -765,6 +786,7 @@ private:
         col_set_ = false;
         col_memo_ok_ = false;
         col_pc_ok_ = false;
+        fm_n_ = 0;
         sum_p_ = (Eigen::Map<const Eigen::ArrayXd>(F_.wp.data(), n) * av).sum();
         sum_t_ = (Eigen::Map<const Eigen::ArrayXd>(F_.wt.data(), n) * av).sum();
         pow_ok_ = 0;
