@@ -776,9 +776,31 @@ private:
             throw std::logic_error("collocation accept_step without its step flux");
         const Prop& P = propagator(h, col_deg_, col_half_);
         const int w = col_deg_ + 1, n = F_.n;
-        Eigen::Map<Eigen::ArrayXd> av(a_.data(), n);
-        av *= Eigen::Map<const Eigen::ArrayXd>(P.e.data(), n);
-        for (int m = 0; m < w; ++m) av += col_c_[static_cast<std::size_t>(m)] * Eigen::Map<const Eigen::ArrayXd>(P.M.data() + static_cast<std::size_t>(m * n), n);
+        // a_j ← e_j·a_j + Σ_m c_m·M[m·n + j], summed in that order, in blocks of 8 modes held in
+        // registers (one pass over a_ instead of one per coefficient).
+        {
+            double* a = a_.data();
+            const double* e = P.e.data();
+            const double* M = P.M.data();
+            constexpr int B = 8;
+            int j0 = 0;
+            for (; j0 + B <= n; j0 += B) {
+                double s[B];
+                for (int i = 0; i < B; ++i) s[i] = a[j0 + i] * e[j0 + i];
+                for (int m = 0; m < w; ++m) {
+                    const double c = col_c_[static_cast<std::size_t>(m)];
+                    const double* Mm = M + static_cast<std::size_t>(m * n + j0);
+                    for (int i = 0; i < B; ++i) s[i] += c * Mm[i];
+                }
+                for (int i = 0; i < B; ++i) a[j0 + i] = s[i];
+            }
+            for (int j = j0; j < n; ++j) {
+                double s = a[j] * e[j];
+                for (int m = 0; m < w; ++m) s += col_c_[static_cast<std::size_t>(m)] * M[static_cast<std::size_t>(m * n + j)];
+                a[j] = s;
+            }
+        }
+        const Eigen::Map<const Eigen::ArrayXd> av(a_.data(), n);
         updates_ += F_.n;
         t_prev_ = t0;
         t_cur_ = t1;
