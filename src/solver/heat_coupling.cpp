@@ -305,6 +305,10 @@ struct Prop {
     int deg = -1;
     bool half = false;
     std::vector<double> e, M;
+    // The modes j ≥ jd have λh ≥ kDead (e_j below the last bit): after the step their states are
+    // the particular response Σ_m c_m·M[m·n + j] alone, and Σ_{j≥jd} w_j·M[m·n + j] = Sp[m], St[m].
+    int jd = 0;
+    std::array<double, kMaxBk> Sp{}, St{};
 };
 // e^{−λΔ} at an output offset (KernelCoupling::decays).
 struct Decays {
@@ -366,6 +370,7 @@ public:
         max_step_ = lmax > 0.0 ? kn.stability / lmax : std::numeric_limits<double>::infinity();
         a_.assign(static_cast<std::size_t>(F_.n), 0.0);
         a_prev_ = a_;
+        a_ok_ = F_.n;
         for (auto* v : {&xs_, &rs_, &ps_, &hs_, &es_, &us_}) v->setZero(F_.n);
         work_.assign(static_cast<std::size_t>(kMaxDeg + 3), 0.0);
         ns_ = static_cast<int>(slam_.size());
@@ -662,6 +667,9 @@ private:
         const int jx = pc ? pc->jx : n;
         const int jdead = pc ? jx : F_.first_at_least(kDead / delta);
         const int j1 = std::min({jpow_, F_.first_at_least(1.0 / delta), jx});
+        // the states read below: every mode before jdead (the recurrences' range), and with the
+        // particular form the transients alive at Δ
+        ensure_a(pc ? std::max(jx, F_.first_at_least(kDead / delta)) : jdead);
         if (j1 > 0) {
             // λΔ < 1: the polynomial part from the static prefix power sums, the decay directly
             const std::size_t st = static_cast<std::size_t>(jpow_ + 1), J = static_cast<std::size_t>(j1);
@@ -768,17 +776,60 @@ private:
                 Eigen::Map<Eigen::ArrayXd>(P.M.data() + static_cast<std::size_t>(m * n + j1), nm) = h * psi;
             });
         }
+        P.jd = F_.first_at_least(kDead / h);
+        const int nd = n - P.jd;
+        for (int m = 0; m < w; ++m) {
+            const Eigen::Map<const Eigen::ArrayXd> Mm(P.M.data() + static_cast<std::size_t>(m * n + P.jd), nd);
+            P.Sp[static_cast<std::size_t>(m)] = nd > 0 ? (Eigen::Map<const Eigen::ArrayXd>(F_.wp.data() + P.jd, nd) * Mm).sum() : 0.0;
+            P.St[static_cast<std::size_t>(m)] = nd > 0 ? (Eigen::Map<const Eigen::ArrayXd>(F_.wt.data() + P.jd, nd) * Mm).sum() : 0.0;
+        }
         return P;
     }
+    // The collocation path keeps explicit states only for the modes alive over the last step
+    // (j < a_ok_); the others are that step's particular response, Σ_m lc_[m]·M[m·n + j] of its
+    // propagator (their e^{−λh}·a_j(t0) ≤ e^{−40}·a_j(t0) dropped), and are formed when a
+    // reader needs them (an output or node offset short enough for them to be alive): most of
+    // the ~140 fast states (the high modes and the memory tail's pseudo-modes) never are.
+    void ensure_a(int J) const {
+        if (J <= a_ok_) return;
+        J = std::min(J, F_.n);
+        const Prop* P = last_prop();
+        const int n = F_.n, w = lc_deg_ + 1;
+        for (int j = a_ok_; j < J; ++j) {
+            double s = 0.0;
+            for (int m = 0; m < w; ++m) s += lc_[static_cast<std::size_t>(m)] * P->M[static_cast<std::size_t>(m * n + j)];
+            a_[static_cast<std::size_t>(j)] = s;
+        }
+        updates_ += J - a_ok_;
+        a_ok_ = J;
+    }
+    // The last accepted step's propagator (its slot, unless a later step's size took it over:
+    // then rebuilt, the same numbers).
+    const Prop* last_prop() const {
+        if (lp_ && lp_->h == lh_ && lp_->deg == lc_deg_ && lp_->half == lc_half_) return lp_;
+        lp_ = &propagator(lh_, lc_deg_, lc_half_);
+        return lp_;
+    }
+    mutable int a_ok_ = 0;
+    mutable const Prop* lp_ = nullptr;
+    double lh_ = 0.0;
+    int lc_deg_ = 0;
+    bool lc_half_ = false;
+    std::array<double, kMaxBk> lc_{};
     void col_accept(double t0, double t1) {
         const double h = t1 - t0;
         if (!col_set_ || std::fabs(h - col_h_) > 1e-12 * std::max(1.0, std::fabs(t1)))
             throw std::logic_error("collocation accept_step without its step flux");
+        // The modes alive over this step need their states at t0 (ensure_a, from the last step's
+        // propagator, before this step's may take its cache slot).
+        const int jd = F_.first_at_least(kDead / canonical_delta(h));
+        ensure_a(jd);
         const Prop& P = propagator(h, col_deg_, col_half_);
-        const int w = col_deg_ + 1, n = F_.n;
+        const int w = col_deg_ + 1, n = P.jd;
         // a_j ← e_j·a_j + Σ_m c_m·M[m·n + j], summed in that order, in blocks of 8 modes held in
         // registers (one pass over a_ instead of one per coefficient).
         {
+            const int nfull = F_.n;
             double* a = a_.data();
             const double* e = P.e.data();
             const double* M = P.M.data();
@@ -789,19 +840,25 @@ private:
                 for (int i = 0; i < B; ++i) s[i] = a[j0 + i] * e[j0 + i];
                 for (int m = 0; m < w; ++m) {
                     const double c = col_c_[static_cast<std::size_t>(m)];
-                    const double* Mm = M + static_cast<std::size_t>(m * n + j0);
+                    const double* Mm = M + static_cast<std::size_t>(m * nfull + j0);
                     for (int i = 0; i < B; ++i) s[i] += c * Mm[i];
                 }
                 for (int i = 0; i < B; ++i) a[j0 + i] = s[i];
             }
             for (int j = j0; j < n; ++j) {
                 double s = a[j] * e[j];
-                for (int m = 0; m < w; ++m) s += col_c_[static_cast<std::size_t>(m)] * M[static_cast<std::size_t>(m * n + j)];
+                for (int m = 0; m < w; ++m) s += col_c_[static_cast<std::size_t>(m)] * M[static_cast<std::size_t>(m * nfull + j)];
                 a[j] = s;
             }
         }
         const Eigen::Map<const Eigen::ArrayXd> av(a_.data(), n);
-        updates_ += F_.n;
+        updates_ += n;
+        a_ok_ = n;
+        lp_ = &P;
+        lh_ = P.h;
+        lc_deg_ = col_deg_;
+        lc_half_ = col_half_;
+        lc_ = col_c_;
         t_prev_ = t0;
         t_cur_ = t1;
         has_post_ = false;
@@ -811,6 +868,10 @@ private:
         fm_n_ = 0;
         sum_p_ = (Eigen::Map<const Eigen::ArrayXd>(F_.wp.data(), n) * av).sum();
         sum_t_ = (Eigen::Map<const Eigen::ArrayXd>(F_.wt.data(), n) * av).sum();
+        for (int m = 0; m < w; ++m) {
+            sum_p_ += col_c_[static_cast<std::size_t>(m)] * P.Sp[static_cast<std::size_t>(m)];
+            sum_t_ += col_c_[static_cast<std::size_t>(m)] * P.St[static_cast<std::size_t>(m)];
+        }
         pow_ok_ = 0;
     }
     bool col_set_ = false;
@@ -1094,6 +1155,7 @@ private:
     // free_response for p and θ in one pass.
     void free_response2(const KernelSums& S, double& fp, double& ft) const {
         fp = ft = 0.0;
+        if (colloc_) ensure_a(S.jdead);
         if (colloc_) {  // the decays of all live modes (no prefix power sums to rebuild every step)
             if (S.j1 > 0) {
                 const int nl = S.j1;
@@ -1174,7 +1236,8 @@ private:
     int ns_ = 0;
     std::array<double, kMaxProbes> plam_{}, zp0_{};  // probe rates, probe states at t_cur_
     double max_step_ = 0.0;
-    std::vector<double> a_, a_prev_;  // fast states at t_cur_ and t_prev_
+    mutable std::vector<double> a_;  // fast states at t_cur_ (collocation: j < a_ok_, see ensure_a)
+    std::vector<double> a_prev_;     // and at t_prev_ (the DOP853 step)
     double sum_p_ = 0.0, sum_t_ = 0.0;  // Σ w·a at t_cur_
     double t_cur_ = 0.0, t_prev_ = 0.0;
     bool has_post_ = false;
@@ -1204,7 +1267,7 @@ private:
             }
         }
     }
-    long updates_ = 0;
+    mutable long updates_ = 0;
     mutable std::vector<double> work_;
 };
 
