@@ -1516,7 +1516,12 @@ Hit Driver::col_advance(double tmax, bool events_on) {
         ++R_.work.steps;
         // The first accepted step of a segment is the next segment's first try (most segments
         // start at an impact, where the flux jumps).
-        if (t == t_start && t_start > 0.0) h_evt_ = first_rejected ? h : 1.5 * h;
+        // It grows by what its error allows: the first step's error grows like h^{2.75} (measured
+        // on Figure 3 for the step in √τ: ×2.6 per √2 in h), so ×0.9·err^{−1/3}, at most 4×
+        // (was a fixed 1.5× per event: the first impacts' steps took ~6 events to grow into
+        // their size, and a step grown past it was rejected every few impacts).
+        if (t == t_start && t_start > 0.0)
+            h_evt_ = first_rejected ? h : h * std::clamp(0.9 * std::pow(std::max(err, 1e-300), -1.0 / 3.0), 1.0, 4.0);
         first_try = false;
         for (int i = 0; i < n; ++i) y1_[static_cast<std::size_t>(i)] = col_.y(nodes - 1)[i];
         auto Qf = [&](double tau) { return col_.flux(tau); };
@@ -1608,6 +1613,9 @@ Hit Driver::col_advance(double tmax, bool events_on) {
             // step may also grow with the distance, (a + h)/a, at most 6× per step.
             const double a = t - t_start;
             if (!rejected && a > 0.0 && (a - h) > 0.0) g = std::min(6.0, g * a / (a - h) );
+            // The step after a segment's first: its error depends on h/a with a = the first step's
+            // length, and more than ~3a was rejected (4.6a–5.7a on Figure 3: errors 2–14).
+            else if (!rejected && a > 0.0) g = std::min(g, 2.5);
             h_ = h * g;
         }
         rejected = false;
