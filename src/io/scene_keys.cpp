@@ -358,6 +358,8 @@ const std::vector<Key<SolverOptions>>& solver_keys() {
                    "Gauss-Lobatto nodes per collocation step (heat_step = \"collocation\")"),
         bool_key<S>("colloc_sqrt_start", [](S& o) -> bool& { return o.colloc_sqrt_start; },
                     "the collocation step after a flux jump (an impact, tau = 0) as a polynomial in sqrt(tau - tau_event)"),
+        int_key<S>("colloc_sqrt_nodes", [](S& o) -> int& { return o.colloc_sqrt_nodes; }, 3, 12,
+                   "Gauss-Lobatto nodes of that first step in sqrt(tau - tau_event)"),
         real_key<S>("colloc_rtol", [](S& o) -> double& { return o.colloc_rtol; }, Range{1e-13, 1e-2, false, false},
                     "relative local error tolerance of the collocation step (absolute: 1e-2 of it)"),
         real_key<S>("heat_ode_rate", [](S& o) -> double& { return o.heat_ode_rate; }, gt(0.0),

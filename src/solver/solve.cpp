@@ -1269,6 +1269,12 @@ Hit Driver::rk_advance(double tmax, bool events_on) {
 bool Driver::col_step(double t, const double* y0, const double* f0, double Q0, double h, bool sq, double phiref,
                       double& err) {
     ColStep& C = col_;
+    // The first step after a flux jump (in √τ) has its own node count (solver.colloc_sqrt_nodes):
+    // its polynomial in s = √(τ − t) of degree n − 1 holds the τ-smooth part to degree (n − 1)/2
+    // only, so with more nodes it spans a large part of a flight (11 nodes: steps ~0.35–0.5
+    // against ~0.06 with 8 on Figure 3), and the steps after it, at h/a ≲ 2.5, need not grade.
+    const detail::LobattoTable& tab = detail::lobatto(sq ? o_.colloc_sqrt_nodes : o_.colloc_nodes);
+    if (C.T != &tab) C.resize(tab, C.nc);
     const detail::LobattoTable& T = *C.T;
     const int n = C.n, nc = C.nc, deg = n - 1;
     C.ta = t;
@@ -1446,7 +1452,7 @@ Hit Driver::col_advance(double tmax, bool events_on) {
     dn_ = &col_;
     col_prev_ok_ = false;  // a new segment: the state jumped, or the right-hand side changed
     const double phiref = phi_;
-    const int n = 3 + nz_, nodes = col_.n;
+    const int n = 3 + nz_;
     y_[0] = 0.0;
     y_[1] = v_;
     y_[2] = 0.0;
@@ -1523,6 +1529,7 @@ Hit Driver::col_advance(double tmax, bool events_on) {
         if (t == t_start && t_start > 0.0)
             h_evt_ = first_rejected ? h : h * std::clamp(0.9 * std::pow(std::max(err, 1e-300), -1.0 / 3.0), 1.0, 4.0);
         first_try = false;
+        const int nodes = col_.n;  // the step's (sq: solver.colloc_sqrt_nodes)
         for (int i = 0; i < n; ++i) y1_[static_cast<std::size_t>(i)] = col_.y(nodes - 1)[i];
         auto Qf = [&](double tau) { return col_.flux(tau); };
         // The coupling answers in-step pressures and temperatures for the flux polynomial c of the

@@ -92,6 +92,7 @@ std::vector<BadCase> corpus() {
         {"colloc_sqrt_start string", "[solver]\ncolloc_sqrt_start = \"yes\"\n", {}, "solver.colloc_sqrt_start", {"yes", "true or false"}},
         {"colloc_rtol zero", "[solver]\ncolloc_rtol = 0\n", {}, "solver.colloc_rtol", {"0", "1e-13 <= colloc_rtol <= 0.01"}},
         {"colloc_nodes two", "[solver]\ncolloc_nodes = 2\n", {}, "solver.colloc_nodes", {"2", "3 <= colloc_nodes <= 12"}},
+        {"colloc_sqrt_nodes thirteen", "[solver]\ncolloc_sqrt_nodes = 13\n", {}, "solver.colloc_sqrt_nodes", {"13", "3 <= colloc_sqrt_nodes <= 12"}},
         {"heat_step typo", "[solver]\nheat_step = \"colocation\"\n", {}, "solver.heat_step",
          {"\"colocation\"", "did you mean \"collocation\"?"}},
         {"chatter speed zero", "[solver]\nchatter_speed = 0\n", {}, "solver.chatter_speed", {"0", "0 < chatter_speed < 1"}},

@@ -53,6 +53,9 @@ struct SolverOptions {
     /// The first collocation step after every event (and at τ = 0) is a polynomial in
     /// s = √(τ − τ_event): the flux jumps or kinks there and p, θ have terms (τ − τ_event)^{k+1/2}.
     bool colloc_sqrt_start = true;
+    /// Its Gauss–Lobatto nodes (more than the other steps': in s it holds the τ-smooth part only to
+    /// degree (n − 1)/2).
+    int colloc_sqrt_nodes = 11;
     double colloc_rtol = 1e-6;  // Figure 3: p 1.7e-9, θ 2.3e-8, θ within 1e-3 after impacts ≤ 7e-8
     double heat_ode_rate = 3.0;
     double heat_stability = 3.0;
