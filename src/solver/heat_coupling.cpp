@@ -671,11 +671,13 @@ private:
         // particular form the transients alive at Δ
         ensure_a(pc ? std::max(jx, F_.first_at_least(kDead / delta)) : jdead);
         if (j1 > 0) {
-            // λΔ < 1: the polynomial part from the static prefix power sums, the decay directly
+            // λΔ < 1: the polynomial part from the static prefix power sums, the decay directly;
+            // as many Taylor terms as the largest λΔ among them needs
             const std::size_t st = static_cast<std::size_t>(jpow_ + 1), J = static_cast<std::size_t>(j1);
             double di = 1.0;
             const auto& tay = psi_tables().taylor[half];
-            for (int i = 0; i < kTerms; ++i, di *= -delta) {
+            const int nterms = taylor_terms(F_.lam[static_cast<std::size_t>(j1 - 1)] * delta);
+            for (int i = 0; i < nterms; ++i, di *= -delta) {
                 double f = 0.0;
                 for (int k = 0; k <= deg; ++k) f += ch[static_cast<std::size_t>(k)] * tay[k][i];
                 f *= di * delta;
@@ -740,6 +742,20 @@ private:
         col_memo_p_ = vp;
         col_memo_t_ = vt;
     }
+    // Terms of the x < 1 Taylor series of ψ_α(x) = Σ_i (−x)^i·Γ(α+1)/Γ(α+i+2) that reach the last
+    // bit for every x ≤ xmax: the i-th term is at most x^i/(i+1)!, and ψ_α(x) ≥ e^{−1}/(α+1) > 0.02
+    // for x < 1, α ≤ 12, so the first dropped term must be below 2e-19 (kTerms = 19 at x → 1).
+    static int taylor_terms(double xmax) {
+        static const std::array<double, kTerms + 1> lim = [] {
+            std::array<double, kTerms + 1> a{};
+            for (int N = 1; N <= kTerms; ++N) a[static_cast<std::size_t>(N)] = std::pow(2e-19 * std::tgamma(N + 2.0), 1.0 / N);
+            return a;
+        }();
+        for (int N = 1; N < kTerms; ++N)
+            if (xmax <= lim[static_cast<std::size_t>(N)]) return N;
+        return kTerms;
+    }
+
     // Per-mode propagator over a step h for the monomial flux basis: a_j(h) = e_j·a_j(0) +
     // Σ_m M[m·n + j]·c_m with M = h·m!·φ_{m+1}(−λ_j h) (column m over the modes); cached per
     // canonical h (steps come from the ladder, so most steps find theirs).
@@ -1072,7 +1088,8 @@ private:
             const std::size_t st = static_cast<std::size_t>(jpow_ + 1), J = static_cast<std::size_t>(S.j1);
             const auto& tay = psi_tables().taylor[half];
             double di = 1.0;  // (−Δ)^i
-            for (int i = 0; i < kTerms; ++i, di *= -delta) {
+            const int nterms = taylor_terms(F_.lam[static_cast<std::size_t>(S.j1 - 1)] * delta);
+            for (int i = 0; i < nterms; ++i, di *= -delta) {
                 const double Wpi = Wp_[static_cast<std::size_t>(i) * st + J], Wti = Wt_[static_cast<std::size_t>(i) * st + J];
                 for (int k = 0; k <= deg; ++k) {
                     const double f = di * tay[k][i];
