@@ -123,7 +123,14 @@ struct ColStep final : DenseOut {
         return y0[static_cast<std::size_t>(i)] + u * s;
     }
     void all_off(double dt, double* out) const override {
-        for (int i = 0; i < nc; ++i) out[i] = off(i, dt, nullptr);
+        // off() for every component, with σ computed once (a division, and a square root in s)
+        const double s = sig(dt);
+        for (int i = 0; i < nc; ++i) {
+            const double* gi = Gi.data() + static_cast<std::size_t>(i * n);
+            double u = 0.0;
+            for (int m = n; m-- > 0;) u = u * s + gi[m];
+            out[i] = y0[static_cast<std::size_t>(i)] + u * s;
+        }
     }
     double t0() const override { return ta; }
     /// The flux interpolant through the node fluxes at τ (in the step).
