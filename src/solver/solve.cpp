@@ -89,20 +89,27 @@ struct ColStep final : DenseOut {
     }
     const double* y(int i) const { return Y.data() + static_cast<std::size_t>(i * nc); }
     void build_dense() {
+        // Σ_k over the nodes in order for every coefficient, the coefficients m innermost
+        // (contiguous rows of L: vectorised)
+        std::fill(G.begin(), G.end(), 0.0);
+        std::fill(qc.begin(), qc.end(), 0.0);
+        for (int k = 0; k < n; ++k) {
+            const double* Lk = T->L.data() + static_cast<std::size_t>(k * n);
+            const double wk = sq ? T->w2[static_cast<std::size_t>(k)] : 1.0;
+            for (int c = 0; c < nc; ++c) {
+                const double f = wk * F[static_cast<std::size_t>(k * nc + c)];
+                double* g = G.data() + static_cast<std::size_t>(c * n);
+                for (int m = 0; m < n; ++m) g[m] += f * Lk[m];
+            }
+            const double q = Q[static_cast<std::size_t>(k)];
+            for (int m = 0; m < n; ++m) qc[static_cast<std::size_t>(m)] += q * Lk[m];
+        }
         for (int c = 0; c < nc; ++c)
             for (int m = 0; m < n; ++m) {
-                double a = 0.0;
-                for (int k = 0; k < n; ++k)
-                    a += (sq ? T->w2[static_cast<std::size_t>(k)] : 1.0) * F[static_cast<std::size_t>(k * nc + c)] *
-                         T->L[static_cast<std::size_t>(k * n + m)];
+                const double a = G[static_cast<std::size_t>(c * n + m)];
                 G[static_cast<std::size_t>(c * n + m)] = h * a;
                 Gi[static_cast<std::size_t>(c * n + m)] = h * a / (m + 1);
             }
-        for (int m = 0; m < n; ++m) {
-            double a = 0.0;
-            for (int k = 0; k < n; ++k) a += Q[static_cast<std::size_t>(k)] * T->L[static_cast<std::size_t>(k * n + m)];
-            qc[static_cast<std::size_t>(m)] = a;
-        }
     }
     double off(int i, double dt, double* dydt) const override {
         const double s = sig(dt);
@@ -1314,7 +1321,7 @@ bool Driver::col_step(double t, const double* y0, const double* f0, double Q0, d
         const double d = C.node_dt(i);
         if (extrap && i > 0) {
             const double dd = t + d - col_prev_.ta;
-            for (int c = 0; c < nc; ++c) C.Y[static_cast<std::size_t>(i * nc + c)] = col_prev_.off(c, dd, nullptr);
+            col_prev_.all_off(dd, C.Y.data() + static_cast<std::size_t>(i * nc));
             C.Q[static_cast<std::size_t>(i)] = col_prev_.flux(t + d);
         } else {
             for (int c = 0; c < nc; ++c) C.Y[static_cast<std::size_t>(i * nc + c)] = y0[c] + d * f0[c];
