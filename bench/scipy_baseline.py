@@ -17,7 +17,7 @@ step load h_U = 1 only, no chatter accumulation / rest at a stop, no contact los
 
 Usage (from the repository root, after building tribomc):
   /usr/bin/python3 bench/scipy_baseline.py [--tribomc build/tribomc] [--scene SCENE] [--set K=V]...
-        [--scan] [--points N] [--rtol R] [--method Radau]
+        [--scan] [--points N] [--rtol R] [--method Radau] [--rounds R] [--warm W] [--cpp-set K=V]...
   --scan   scan Chebyshev points x rtol, write bench/scipy_scan.csv, and pick the loosest
            setting whose errors (MODEL.md's norm, against the C++ reference) are at most those
            of the C++ default settings; then time that setting and the C++ default in one run.
@@ -410,6 +410,12 @@ def main():
     ap.add_argument("--repeats", type=int, default=3, help="C++ runs for the median wall time")
     ap.add_argument("--warm", type=int, default=30,
                     help="solves in one tribomc process for the warm per-sample time (solve --repeat)")
+    ap.add_argument("--cpu", type=int, default=None,
+                    help="pin this script and the C++ process to CPU N (default: the first CPU this script may "
+                         "use; -1: no pinning). The two vCPUs of the CI VM differ in speed by ~1.5x, and a "
+                         "scipy run on one against a C++ run on the other skews the ratio by that factor")
+    ap.add_argument("--rounds", type=int, default=1,
+                    help="alternate the timed scipy run and the C++ process this many times")
     ap.add_argument("--cpp-set", action="append", default=[],
                     help="a scene override for the timed C++ run only (e.g. solver.colloc_rtol=1e-5)")
     ap.add_argument("--target", type=float, default=None,
@@ -417,6 +423,10 @@ def main():
                          "(e.g. 1e-6, the issue's accuracy) instead of <= the C++ default's errors")
     ap.add_argument("--scan-out", default=os.path.join(os.path.dirname(os.path.abspath(__file__)), "scipy_scan.csv"))
     a = ap.parse_args()
+    if hasattr(os, "sched_setaffinity") and a.cpu != -1:
+        cpu = a.cpu if a.cpu is not None else min(os.sched_getaffinity(0))
+        os.sched_setaffinity(0, {cpu})  # inherited by the tribomc processes
+        print(f"pinned to CPU {cpu} (scipy and C++ alike)")
     scene, sets = a.scene, list(a.set)
     if scene is None:
         if os.path.exists("ensembles/paper-fig3.toml"):
@@ -487,19 +497,37 @@ def main():
               f"(p {target[0]:.2e}, theta {target[1]:.2e}): points {N}, rtol {rtol:g}")
     else:
         N, rtol = a.points, a.rtol
-    # One run of both, back to back: the C++ cold (the first sample of a process) and warm (the
+    # Both in one run, back to back: the C++ cold (the first sample of a process) and warm (the
     # median of solves 2..W in one process, what an ensemble pays per sample, `solve --repeat W`).
-    r = one(N, rtol)
+    # With --rounds R > 1 the two alternate R times (the machine's speed drifts between runs: on a
+    # shared VM by up to ~1.5x within minutes) and the ratios are reported per round, as their
+    # median, and as the ratio of the fastest runs of each.
     csets = sets + list(a.cpp_set)
-    c = run_cpp(a.tribomc, scene, csets, ["--repeat", str(max(2, a.warm))])
-    cerr = (norm(c["series"]["p"], ref["series"]["p"]), norm(c["series"]["theta"], ref["series"]["theta"]))
-    cold, warm = c["work"]["wall_seconds"], c["work"]["wall_seconds_warm"]
-    print(f"scipy {a.method} points {N} rtol {rtol:g}: err p {r['err_p']:.3e}, theta {r['err_theta']:.3e}, "
-          f"events {r['err_events']:.3e}, wall {r['wall_s']:.3f} s, cpu {r['cpu_s']:.3f} s, nfev {r['nfev']}, "
-          f"njev {r['njev']}, nlu {r['nlu']}")
-    print(f"C++ {' '.join(a.cpp_set) or 'default'} in the same run: err p {cerr[0]:.3e}, theta {cerr[1]:.3e}; "
-          f"wall {cold:.4f} s cold (the process's first sample), {warm:.5f} s warm (median of solves 2..{max(2, a.warm)})")
-    print(f"speed ratio scipy/C++ = {r['wall_s'] / cold:.0f} cold, {r['wall_s'] / warm:.0f} warm")
+    rounds = []
+    for k in range(max(1, a.rounds)):
+        r = one(N, rtol)
+        c = run_cpp(a.tribomc, scene, csets, ["--repeat", str(max(2, a.warm))])
+        cerr = (norm(c["series"]["p"], ref["series"]["p"]), norm(c["series"]["theta"], ref["series"]["theta"]))
+        cold, warm = c["work"]["wall_seconds"], c["work"]["wall_seconds_warm"]
+        rounds.append((r["wall_s"], cold, warm))
+        print(f"scipy {a.method} points {N} rtol {rtol:g}: err p {r['err_p']:.3e}, theta {r['err_theta']:.3e}, "
+              f"events {r['err_events']:.3e}, wall {r['wall_s']:.3f} s, cpu {r['cpu_s']:.3f} s, nfev {r['nfev']}, "
+              f"njev {r['njev']}, nlu {r['nlu']}")
+        print(f"C++ {' '.join(a.cpp_set) or 'default'} in the same run: err p {cerr[0]:.3e}, theta {cerr[1]:.3e}; "
+              f"wall {cold:.4f} s cold (the process's first sample), {warm:.5f} s warm (median of solves 2..{max(2, a.warm)})")
+        print(f"speed ratio scipy/C++ = {r['wall_s'] / cold:.0f} cold, {r['wall_s'] / warm:.0f} warm", flush=True)
+    if len(rounds) > 1:
+        def med(v):
+            v = sorted(v)
+            n = len(v)
+            return v[n // 2] if n % 2 else 0.5 * (v[n // 2 - 1] + v[n // 2])
+        rc = [s_ / c_ for s_, c_, _ in rounds]
+        rw = [s_ / w_ for s_, _, w_ in rounds]
+        best = (min(x[0] for x in rounds), min(x[1] for x in rounds), min(x[2] for x in rounds))
+        print(f"{len(rounds)} rounds: scipy {best[0]:.3f}-{max(x[0] for x in rounds):.3f} s, C++ warm "
+              f"{best[2] * 1e3:.3f}-{max(x[2] for x in rounds) * 1e3:.3f} ms; ratio per round (warm) "
+              f"{' '.join(f'{x:.0f}' for x in rw)}; median {med(rw):.0f} warm, {med(rc):.0f} cold; "
+              f"fastest against fastest {best[0] / best[2]:.0f} warm, {best[0] / best[1]:.0f} cold")
 
 
 if __name__ == "__main__":
