@@ -1419,9 +1419,14 @@ bool Driver::col_step(double t, const double* y0, const double* f0, double Q0, d
             }
         };
         using I0 = std::integral_constant<int, 0>;
+        using I3 = std::integral_constant<int, 3>;
+        using I4 = std::integral_constant<int, 4>;
         using I8 = std::integral_constant<int, 8>;
-        if (nc == 3 && n == 8) update(std::integral_constant<int, 3>{}, I8{});
-        else if (nc == 4 && n == 8) update(std::integral_constant<int, 4>{}, I8{});
+        using I11 = std::integral_constant<int, 11>;  // the first step after an event (colloc_sqrt_nodes)
+        if (nc == 3 && n == 8) update(I3{}, I8{});
+        else if (nc == 4 && n == 8) update(I4{}, I8{});
+        else if (nc == 3 && n == 11) update(I3{}, I11{});
+        else if (nc == 4 && n == 11) update(I4{}, I11{});
         else update(I0{}, I0{});
         if (!std::isfinite(d)) return false;
         converged = d <= 1e-3 || (it > 4 && d >= dprev && d <= 1e-1);  // the iteration's round-off floor
