@@ -677,10 +677,16 @@ private:
             double di = 1.0;
             const auto& tay = psi_tables().taylor[half];
             const int nterms = taylor_terms(F_.lam[static_cast<std::size_t>(j1 - 1)] * delta);
+            // f_i = Σ_k ĉ_k·Γ(α_k+1)/Γ(α_k+i+2), summed over k in order for every i, the terms i
+            // innermost (independent accumulators, contiguous rows of the table: vectorised)
+            double fs[kTerms] = {};
+            for (int k = 0; k <= deg; ++k) {
+                const double c = ch[static_cast<std::size_t>(k)];
+                const double* t = tay[k];
+                for (int i = 0; i < nterms; ++i) fs[i] += c * t[i];
+            }
             for (int i = 0; i < nterms; ++i, di *= -delta) {
-                double f = 0.0;
-                for (int k = 0; k <= deg; ++k) f += ch[static_cast<std::size_t>(k)] * tay[k][i];
-                f *= di * delta;
+                const double f = fs[i] * (di * delta);
                 vp += f * Wp_[static_cast<std::size_t>(i) * st + J];
                 vt += f * Wt_[static_cast<std::size_t>(i) * st + J];
             }
