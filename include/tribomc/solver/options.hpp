@@ -56,7 +56,7 @@ struct SolverOptions {
     /// Its Gauss–Lobatto nodes (more than the other steps': in s it holds the τ-smooth part only to
     /// degree (n − 1)/2).
     int colloc_sqrt_nodes = 11;
-    double colloc_rtol = 1e-6;  // Figure 3: p 1.7e-9, θ 2.3e-8, θ within 1e-3 after impacts ≤ 7e-8
+    double colloc_rtol = 1e-6;  // Figure 3: p 1.4e-9, θ 3.2e-8, θ within 1e-3 after impacts ≤ 5.6e-7
     double heat_ode_rate = 3.0;
     double heat_stability = 3.0;
     int heat_flux_nodes = 8;
