@@ -847,9 +847,9 @@ private:
         const int jd = F_.first_at_least(kDead / canonical_delta(h));
         ensure_a(jd);
         const Prop& P = propagator(h, col_deg_, col_half_);
-        const int w = col_deg_ + 1, n = P.jd;
-        // a_j ← e_j·a_j + Σ_m c_m·M[m·n + j], summed in that order, in blocks of 8 modes held in
-        // registers (one pass over a_ instead of one per coefficient).
+        const int w = col_deg_ + 1, nl = P.jd;  // the modes alive over the step
+        // a_j ← e_j·a_j + Σ_m c_m·M[m·F_.n + j] for j < nl, summed in that order, in blocks of 8
+        // modes held in registers (one pass over a_ instead of one per coefficient).
         {
             const int nfull = F_.n;
             double* a = a_.data();
@@ -857,7 +857,7 @@ private:
             const double* M = P.M.data();
             constexpr int B = 8;
             int j0 = 0;
-            for (; j0 + B <= n; j0 += B) {
+            for (; j0 + B <= nl; j0 += B) {
                 double s[B];
                 for (int i = 0; i < B; ++i) s[i] = a[j0 + i] * e[j0 + i];
                 for (int m = 0; m < w; ++m) {
@@ -867,15 +867,15 @@ private:
                 }
                 for (int i = 0; i < B; ++i) a[j0 + i] = s[i];
             }
-            for (int j = j0; j < n; ++j) {
+            for (int j = j0; j < nl; ++j) {
                 double s = a[j] * e[j];
                 for (int m = 0; m < w; ++m) s += col_c_[static_cast<std::size_t>(m)] * M[static_cast<std::size_t>(m * nfull + j)];
                 a[j] = s;
             }
         }
-        const Eigen::Map<const Eigen::ArrayXd> av(a_.data(), n);
-        updates_ += n;
-        a_ok_ = n;
+        const Eigen::Map<const Eigen::ArrayXd> av(a_.data(), nl);
+        updates_ += nl;
+        a_ok_ = nl;
         lp_ = &P;
         lh_ = P.h;
         lc_deg_ = col_deg_;
@@ -888,8 +888,8 @@ private:
         col_memo_ok_ = false;
         col_pc_ok_ = false;
         fm_n_ = 0;
-        sum_p_ = (Eigen::Map<const Eigen::ArrayXd>(F_.wp.data(), n) * av).sum();
-        sum_t_ = (Eigen::Map<const Eigen::ArrayXd>(F_.wt.data(), n) * av).sum();
+        sum_p_ = (Eigen::Map<const Eigen::ArrayXd>(F_.wp.data(), nl) * av).sum();
+        sum_t_ = (Eigen::Map<const Eigen::ArrayXd>(F_.wt.data(), nl) * av).sum();
         for (int m = 0; m < w; ++m) {
             sum_p_ += col_c_[static_cast<std::size_t>(m)] * P.Sp[static_cast<std::size_t>(m)];
             sum_t_ += col_c_[static_cast<std::size_t>(m)] * P.St[static_cast<std::size_t>(m)];

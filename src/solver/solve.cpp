@@ -1394,7 +1394,8 @@ bool Driver::col_step(double t, const double* y0, const double* f0, double Q0, d
         const double* At = (sq ? T.Asqt : T.At).data();
         // Y_i = y0 + h·Σ_k A_ik·F_k, accumulated over k in order for every (i, c), with the nodes i
         // innermost over A's transpose (contiguous: vectorised), and the component and node counts
-        // constants for the common cases (mechanics and ∫p, with or without wear; 8 nodes).
+        // constants for the common cases (mechanics and ∫p, with or without wear; 8 nodes, and 11
+        // on the first step after an event).
         auto update = [&](auto ncc, auto nnc) {
             constexpr int NC = decltype(ncc)::value, NN = decltype(nnc)::value;
             const int m = NC > 0 ? NC : nc, nn = NN > 0 ? NN : n;
@@ -1541,10 +1542,11 @@ Hit Driver::col_advance(double tmax, bool events_on) {
         ++R_.work.steps;
         // The first accepted step of a segment is the next segment's first try (most segments
         // start at an impact, where the flux jumps).
-        // It grows by what its error allows: the first step's error grows like h^{2.75} (measured
-        // on Figure 3 for the step in √τ: ×2.6 per √2 in h), so ×0.9·err^{−1/3}, at most 4×
-        // (was a fixed 1.5× per event: the first impacts' steps took ~6 events to grow into
-        // their size, and a step grown past it was rejected every few impacts).
+        // It grows by what its error allows: the first step's error grows like h^{2.75} with 8
+        // nodes and h^{3.6} with 11 (measured on Figure 3 for the step in √τ: ×2.6 and ×3.45 per
+        // √2 in h), so ×0.9·err^{−1/3}, at most 4× (was a fixed 1.5× per event: the first
+        // impacts' steps took ~6 events to grow into their size, and a step grown past it was
+        // rejected every few impacts).
         if (t == t_start && t_start > 0.0)
             h_evt_ = first_rejected ? h : h * std::clamp(0.9 * std::pow(std::max(err, 1e-300), -1.0 / 3.0), 1.0, 4.0);
         first_try = false;
