@@ -665,11 +665,13 @@ private:
         // recurrences per output, and exact for the same polynomial flux.
         const StepCache* pc = half ? nullptr : &col_particular();
         const int jx = pc ? pc->jx : n;
-        const int jdead = pc ? jx : F_.first_at_least(kDead / delta);
+        const int jalive = F_.first_at_least(kDead / delta);  // λΔ < 40 below it
+        const int jdead = pc ? jx : jalive;
         const int j1 = std::min({jpow_, F_.first_at_least(1.0 / delta), jx});
         // the states read below: every mode before jdead (the recurrences' range), and with the
         // particular form the transients alive at Δ
-        ensure_a(pc ? std::max(jx, F_.first_at_least(kDead / delta)) : jdead);
+        const int jend = std::max(jx, jalive);
+        ensure_a(pc ? jend : jdead);
         if (j1 > 0) {
             // λΔ < 1: the polynomial part from the static prefix power sums, the decay directly;
             // as many Taylor terms as the largest λΔ among them needs
@@ -724,7 +726,6 @@ private:
             }
             vp += sp;
             vt += stt;
-            const int jend = std::max(jx, F_.first_at_least(kDead / delta));
             if (jend > jx) {
                 col_pc_.ensure_d(F_, a_, jend);
                 const int nt = jend - jx;
@@ -798,7 +799,7 @@ private:
                 Eigen::Map<Eigen::ArrayXd>(P.M.data() + static_cast<std::size_t>(m * n + j1), nm) = h * psi;
             });
         }
-        P.jd = F_.first_at_least(kDead / h);
+        P.jd = first_dead(h);
         const int nd = n - P.jd;
         for (int m = 0; m < w; ++m) {
             const Eigen::Map<const Eigen::ArrayXd> Mm(P.M.data() + static_cast<std::size_t>(m * n + P.jd), nd);
@@ -807,6 +808,8 @@ private:
         }
         return P;
     }
+    // The first mode dead over a step of (canonical) length h: λh ≥ kDead from it on.
+    int first_dead(double h) const { return F_.first_at_least(kDead / h); }
     // The collocation path keeps explicit states only for the modes alive over the last step
     // (j < a_ok_); the others are that step's particular response, Σ_m lc_[m]·M[m·n + j] of its
     // propagator (their e^{−λh}·a_j(t0) ≤ e^{−40}·a_j(t0) dropped), and are formed when a
@@ -844,7 +847,7 @@ private:
             throw std::logic_error("collocation accept_step without its step flux");
         // The modes alive over this step need their states at t0 (ensure_a, from the last step's
         // propagator, before this step's may take its cache slot).
-        const int jd = F_.first_at_least(kDead / canonical_delta(h));
+        const int jd = first_dead(canonical_delta(h));  // = the propagator's P.jd
         ensure_a(jd);
         const Prop& P = propagator(h, col_deg_, col_half_);
         const int w = col_deg_ + 1, nl = P.jd;  // the modes alive over the step

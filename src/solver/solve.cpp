@@ -111,11 +111,15 @@ struct ColStep final : DenseOut {
                 Gi[static_cast<std::size_t>(c * n + m)] = h * a / (m + 1);
             }
     }
-    double off(int i, double dt, double* dydt) const override {
-        const double s = sig(dt);
+    // Component i at the basis variable s (off() without σ's division or square root).
+    double at(int i, double s) const {
         const double* gi = Gi.data() + static_cast<std::size_t>(i * n);
         double u = 0.0;
         for (int m = n; m-- > 0;) u = u * s + gi[m];
+        return y0[static_cast<std::size_t>(i)] + u * s;
+    }
+    double off(int i, double dt, double* dydt) const override {
+        const double s = sig(dt);
         if (dydt) {
             const double* g = G.data() + static_cast<std::size_t>(i * n);
             double d = 0.0;
@@ -127,17 +131,12 @@ struct ColStep final : DenseOut {
                 *dydt = d / h;
             }
         }
-        return y0[static_cast<std::size_t>(i)] + u * s;
+        return at(i, s);
     }
     void all_off(double dt, double* out) const override {
-        // off() for every component, with σ computed once (a division, and a square root in s)
+        // every component with σ computed once (a division, and a square root in s)
         const double s = sig(dt);
-        for (int i = 0; i < nc; ++i) {
-            const double* gi = Gi.data() + static_cast<std::size_t>(i * n);
-            double u = 0.0;
-            for (int m = n; m-- > 0;) u = u * s + gi[m];
-            out[i] = y0[static_cast<std::size_t>(i)] + u * s;
-        }
+        for (int i = 0; i < nc; ++i) out[i] = at(i, s);
     }
     double t0() const override { return ta; }
     /// The flux interpolant through the node fluxes at τ (in the step).
