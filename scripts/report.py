@@ -18,7 +18,7 @@ Figures (each written when the file has the data for it; index.md lists what was
 
 A file of a scene with [physical] (root attribute units = "physical", issue 7) gets the histograms,
 the bands and a scalar table in physical units (Pa, K, m, s, ...): each sample is converted with its
-own scales (/inputs_dimensionless/<scale>, which differ from the nominal root attributes when an
+own scales (/physical/scales/<scale>, which differ from the nominal root attributes when an
 uncertain input enters them, e.g. Omega through f0 into t*). The bands convert each sample's series
 and its time axis (t = tau*t_star of that sample) and interpolate linearly onto a common time grid up
 to the shortest sample horizon; a file without per-sample scales (or one too big to hold its series
@@ -71,12 +71,13 @@ SCALE_NAMES = ["t_star", "P_star", "T_star", "U0", "V_star", "t_T", "V0", "f0", 
 
 class Physical:
     """The scales of a file of a scene with [physical]: nominal (root attributes) and, when the
-    file has them, per sample (/inputs_dimensionless/<scale>)."""
+    file has them, per sample (/physical/scales/<scale>; /inputs_dimensionless/<scale> in files
+    written before that group)."""
 
     def __init__(self, f):
         self.nominal = {n: float(f.attrs[n]) for n in SCALE_NAMES if n in f.attrs}
         self.units = {n: _text(f.attrs[n + "_unit"]) for n in SCALE_NAMES if n + "_unit" in f.attrs}
-        g = f.get("inputs_dimensionless")
+        g = f.get("physical/scales", f.get("inputs_dimensionless"))
         need = [n for n in SCALE_NAMES if n in self.nominal and np.isfinite(self.nominal[n])]
         self.per_sample = g is not None and all(n in g for n in need)
         self.rows = {n: g[n][()] for n in need} if self.per_sample else {}
@@ -149,7 +150,7 @@ def histograms(f, out, made, ph=None):
                 c, e = np.histogram(v, bins=len(c), range=(v.min(), v.max()) if v.max() > v.min() else None)
                 mean = float(v.mean())
             label = f"{s} [{unit}]"
-            how = (" Physical units: each sample converted with its own scale (/inputs_dimensionless)." if ph.per_sample
+            how = (" Physical units: each sample converted with its own scale (/physical/scales)." if ph.per_sample
                    else " Physical units: converted with the nominal scale (the file has no per-sample scales).")
         fig, ax = plt.subplots(figsize=(5, 3.2))
         ax.stairs(c, e, fill=True, alpha=0.6)
@@ -242,7 +243,7 @@ def bands(f, out, made, ph=None):
     if ph is None:
         how = ""
     elif conv is not None:
-        how = (" Physical units, per sample: each sample's series times its own scales (/inputs_dimensionless) at its own"
+        how = (" Physical units, per sample: each sample's series times its own scales (/physical/scales) at its own"
                " times t = τ·t*, linearly interpolated onto a common time grid up to the shortest sample horizon"
                f" ({fmt(conv[0][-1])} s).")
     else:
@@ -435,7 +436,7 @@ def tables(f):
         md.append("")
     ph = physical(f)
     if ph is not None and "run/scalars" in f:
-        md.append("In physical units" + (" (each sample converted with its own scales, /inputs_dimensionless):" if ph.per_sample
+        md.append("In physical units" + (" (each sample converted with its own scales, /physical/scales):" if ph.per_sample
                                            else " (nominal scales: the file has no per-sample scales):") + "\n")
         md.append("| scalar | unit | n | mean | std | q05 | median | q95 |")
         md.append("|---|---|---|---|---|---|---|---|")

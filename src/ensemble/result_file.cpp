@@ -6,6 +6,8 @@
 #include <cstring>
 #include <limits>
 
+#include "tribomc/ensemble/dataset_docs.hpp"
+#include "tribomc/ensemble/design_h5.hpp"
 #include "tribomc/solver/result.hpp"
 #include "tribomc/version.hpp"
 
@@ -46,6 +48,9 @@ void create_result_file(const std::string& path, const Layout& L, const FileMeta
         io::write_attr(f, "n_ranks", meta.n_ranks);
         io::write_attr(f, "complete", std::int64_t{0});
         io::write_attr(f, "wall_seconds", 0.0);
+        // The scene on disk before the (possibly long) allocation of the row datasets: a run
+        // killed from here on leaves OUT.tmp with its scene, which --resume reads.
+        check(H5Fflush(f, H5F_SCOPE_GLOBAL), "H5Fflush");
 
         const auto N = static_cast<hsize_t>(L.n);
         io::write_strings(f, "inputs/names", L.inputs);
@@ -79,6 +84,8 @@ void create_result_file(const std::string& path, const Layout& L, const FileMeta
             Handle g = io::create_group(f, "events");
             io::write_attr(g, "cap", L.events_cap);
         }
+        if (meta.design_rows) write_design_h5(f, *meta.design_rows);
+        describe_datasets(f);
         check(H5Fflush(f, H5F_SCOPE_GLOBAL), "H5Fflush");
     };
     try {

@@ -21,6 +21,7 @@
 #include <fmt/format.h>
 
 #include "tribomc/ensemble/accumulators.hpp"
+#include "tribomc/ensemble/dataset_docs.hpp"
 #include "tribomc/ensemble/events.hpp"
 #include "tribomc/ensemble/postpass.hpp"
 #include "tribomc/io/physical_h5.hpp"
@@ -486,6 +487,7 @@ void finish_file(const std::string& path, const std::string& out, const Layout& 
     // mapped parameters of every row in /inputs_dimensionless (no-ops otherwise).
     io::write_scales_h5(f, scene);
     io::write_inputs_dimensionless_h5(f, scene);
+    describe_datasets(f);  // units and description on every dataset (dataset_docs.hpp)
     io::check(H5Fflush(f, H5F_SCOPE_GLOBAL), "H5Fflush");
     // Last: the file is complete only once every sample has a row and the post-pass is stored.
     io::write_attr(f, "complete", std::int64_t{1});
@@ -534,6 +536,7 @@ RunReport run_ensemble(MPI_Comm comm, const RunOptions& o) {
     meta.seed = static_cast<std::int64_t>(scene.design.seed);
     meta.design = sampler.design_name();
     meta.n_ranks = size;
+    meta.design_rows = &sampler.design();
     rep.out = o.out.empty() ? default_output_path(o.scene_path) : o.out;
     rep.n_samples = L.n;
 

@@ -288,6 +288,18 @@ void write_attr(hid_t obj, const std::string& name, double value) {
     check(H5Awrite(a, H5T_NATIVE_DOUBLE, &value), "writing attribute " + name + " of", obj);
 }
 
+void write_attr(hid_t obj, const std::string& name, const std::vector<std::string>& values) {
+    Handle t = vlen_string_type();
+    if (H5Aexists(obj, name.c_str()) > 0) check(H5Adelete(obj, name.c_str()), "deleting attribute " + name + " of", obj);
+    const hsize_t n = values.size();
+    Handle sp(H5Screate_simple(1, &n, nullptr), K::Dataspace, "H5Screate_simple");
+    Handle a(H5Acreate2(obj, name.c_str(), t, sp, H5P_DEFAULT, H5P_DEFAULT), K::Attribute,
+             "creating attribute " + name + " of", obj);
+    std::vector<const char*> p;
+    for (const auto& v : values) p.push_back(v.c_str());
+    if (!values.empty()) check(H5Awrite(a, t, p.data()), "writing attribute " + name + " of", obj);
+}
+
 bool has_attr(hid_t obj, const std::string& name) { return H5Aexists(obj, name.c_str()) > 0; }
 
 std::string read_attr_string(hid_t obj, const std::string& name) {
@@ -515,6 +527,26 @@ std::vector<std::string> list_group(hid_t loc, const std::string& path) {
         names.push_back(s);
     }
     return names;
+}
+
+namespace {
+void collect_datasets(hid_t loc, const std::string& prefix, std::vector<std::string>& out) {
+    for (const auto& name : list_group(loc, prefix.empty() ? "/" : prefix)) {
+        const std::string path = prefix + "/" + name;
+        const hid_t o = H5Oopen(loc, path.c_str(), H5P_DEFAULT);
+        if (o < 0) fail("opening object", loc, path);
+        const H5I_type_t type = H5Iget_type(o);
+        H5Oclose(o);
+        if (type == H5I_GROUP) collect_datasets(loc, path, out);
+        else if (type == H5I_DATASET) out.push_back(path);
+    }
+}
+}  // namespace
+
+std::vector<std::string> list_datasets(hid_t loc) {
+    std::vector<std::string> out;
+    collect_datasets(loc, "", out);
+    return out;
 }
 
 }  // namespace tribomc::io

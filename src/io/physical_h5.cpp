@@ -27,6 +27,17 @@ const Attr kAttrs[] = {
 };
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
+// Where the per-sample scales are: /physical/scales (since the scales got a group whose name says
+// what they are), or /inputs_dimensionless in files written before.
+constexpr const char* kScalesGroup = "physical/scales";
+constexpr const char* kOldScalesGroup = "inputs_dimensionless";
+
+std::string scale_column(hid_t file, const char* name) {
+    const std::string now = std::string(kScalesGroup) + "/" + name;
+    if (exists(file, kScalesGroup)) return now;
+    return std::string(kOldScalesGroup) + "/" + name;
+}
+
 }  // namespace
 
 void write_scales_h5(hid_t file, const Scene& s) {
@@ -71,13 +82,15 @@ void write_inputs_dimensionless_h5(hid_t file, const Scene& s) {
     }
     const std::vector<const Attr*> cols = sample_scale_columns(*nominal_scales(s));
     const auto nc = cols.size();
-    unlink(file, "inputs_dimensionless");
-    Handle g = create_group(file, "inputs_dimensionless");
+    unlink(file, kOldScalesGroup);
+    unlink(file, kScalesGroup);
+    Handle g = create_group(file, kOldScalesGroup);
     write_strings(g, "names", out_names);
     Handle vals = create_dataset(g, "values", H5T_IEEE_F64LE, {static_cast<hsize_t>(N), static_cast<hsize_t>(m)}, &kNaN);
+    Handle sg = create_group(file, kScalesGroup);
     std::vector<Handle> cs;
     for (const Attr* a : cols) {
-        cs.push_back(create_dataset(g, a->name, H5T_IEEE_F64LE, {static_cast<hsize_t>(N)}, &kNaN));
+        cs.push_back(create_dataset(sg, a->name, H5T_IEEE_F64LE, {static_cast<hsize_t>(N)}, &kNaN));
         write_attr(cs.back(), "unit", std::string(a->unit));
     }
     Handle in;
@@ -112,18 +125,18 @@ bool has_sample_scales_h5(hid_t file) {
     const auto nominal = read_scales_h5(file);
     if (!nominal) return false;
     for (const Attr* a : sample_scale_columns(*nominal))
-        if (!exists(file, std::string("inputs_dimensionless/") + a->name)) return false;
+        if (!exists(file, scale_column(file, a->name))) return false;
     return true;
 }
 
 std::vector<model::Scales> read_sample_scales_h5(hid_t file, std::int64_t row0, std::int64_t n) {
     const auto nominal = read_scales_h5(file);
     if (!nominal || !has_sample_scales_h5(file))
-        throw std::runtime_error("read_sample_scales_h5: the file has no per-sample scales (/inputs_dimensionless)");
+        throw std::runtime_error("read_sample_scales_h5: the file has no per-sample scales (/physical/scales)");
     std::vector<model::Scales> out(static_cast<std::size_t>(n), *nominal);
     std::vector<double> buf(static_cast<std::size_t>(n));
     for (const Attr* a : sample_scale_columns(*nominal)) {
-        Handle ds = open_dataset(file, std::string("inputs_dimensionless/") + a->name);
+        Handle ds = open_dataset(file, scale_column(file, a->name));
         if (n > 0) read_rows(ds, H5T_NATIVE_DOUBLE, row0, n, buf.data());
         for (std::size_t j = 0; j < out.size(); ++j) out[j].*(a->member) = buf[j];
     }

@@ -116,3 +116,10 @@ add_test(NAME "summary: exceedance probabilities and class-conditional means, te
          COMMAND ${_py3} ${CMAKE_CURRENT_SOURCE_DIR}/check_summary.py $<TARGET_FILE:tribomc> ${CMAKE_CURRENT_BINARY_DIR}/summary)
 set_tests_properties("summary: exceedance probabilities and class-conditional means, text and --json, equal numpy on /samples"
                      PROPERTIES ENVIRONMENT "${TRIBOMC_TEST_ENV}" TIMEOUT 120)
+
+# Every dataset of a result file has `units` and `description` (docs/result-file.md "Attributes"),
+# and /design marks the saltelli blocks and morris steps (checked against /inputs/values).
+add_test(NAME "result file: every dataset has units and a description; /design marks saltelli blocks and morris steps"
+         COMMAND ${_py3} ${CMAKE_CURRENT_SOURCE_DIR}/check_attributes.py $<TARGET_FILE:tribomc> ${CMAKE_CURRENT_BINARY_DIR}/attributes)
+set_tests_properties("result file: every dataset has units and a description; /design marks saltelli blocks and morris steps"
+                     PROPERTIES ENVIRONMENT "${TRIBOMC_TEST_ENV}" TIMEOUT 180)

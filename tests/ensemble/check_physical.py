@@ -197,6 +197,8 @@ def main():
               f"/inputs Omega in rad/s within the truncnormal's [34, 46] (mean {x[:, 0].mean():.4g})")
         check(np.all((x[:, 1] > 1e-17) & (x[:, 1] < 1e-13)), "/inputs K_w in 1/Pa around 1e-15")
         g = f["inputs_dimensionless"]
+        sg = f["physical/scales"]
+        check(not any(k in g for k in ("t_star", "P_star")), "the scales are in /physical/scales, not /inputs_dimensionless")
         dn = [text(n) for n in g["names"][()]]
         dv = g["values"][()]
         check(dv.shape == (16, len(dn)) and {"eps", "omega1", "omega0_sq", "eta0", "gamma1", "kw"} <= set(dn),
@@ -211,12 +213,13 @@ def main():
         for k, u in units.items():
             check(close(float(f.attrs[k]), nominal[k]) and text(f.attrs[k + "_unit"]) == u,
                   f"root {k} = {float(f.attrs[k]):.6g} {text(f.attrs[k + '_unit'])} (eq. 15: {nominal[k]:.6g} {u})")
-            col = g[k][()]
-            check(text(g[k].attrs["unit"]) == u and all(close(col[i], rs[i][1][k]) for i in range(16)),
-                  f"/inputs_dimensionless/{k} [{u}] = each row's own {k}")
+            col = sg[k][()]
+            check(text(sg[k].attrs["unit"]) == u and text(sg[k].attrs["units"]) == u
+                  and all(close(col[i], rs[i][1][k]) for i in range(16)),
+                  f"/physical/scales/{k} [{u}] (units and its alias unit) = each row's own {k}")
         check(close(nominal["P_star"], 4.0384615384615e6, 1e-12) and close(nominal["t_star"], 1.2600635e-4, 1e-7),
               "bronze bush: P* = 4.03846 MPa, t* = 0.126006 ms (hand values)")
-        check(np.ptp(g["t_star"][()]) > 0 and np.ptp(g["P_star"][()]) == 0,
+        check(np.ptp(sg["t_star"][()]) > 0 and np.ptp(sg["P_star"][()]) == 0,
               "uncertain Omega: t* varies per sample, P* does not")
     out = summary(tribomc, bb)
     print(out)
@@ -263,11 +266,11 @@ def main():
     with h5py.File(ps, "r") as f:
         names = [text(n) for n in f["inputs/names"][()]]
         x = f["inputs/values"][5]
-        g = f["inputs_dimensionless"]
+        g = f["physical/scales"]
         check(j.get("physical") and all(j["physical"][n] == x[k] for k, n in enumerate(names)),
               "replay: physical holds the sample's own Omega and U0")
         check(j.get("scales") and j["scales"]["t_star"] == g["t_star"][5] and j["scales"]["P_star"] == g["P_star"][5],
-              "replay: scales are the sample's own (= /inputs_dimensionless/t_star, P_star row 5)")
+              "replay: scales are the sample's own (= /physical/scales/t_star, P_star row 5)")
         sp = j.get("scalars_physical", {})
         check(sp.get("p_max", {}).get("unit") == "Pa" and close(sp["p_max"]["value"], f["samples/p_max"][5] * g["P_star"][5])
               and sp.get("theta_max", {}).get("unit") == "K"
@@ -296,7 +299,7 @@ def main():
     nom = os.path.join(work, "nominal.h5")
     shutil.copy(ps, nom)
     with h5py.File(nom, "a") as f:
-        del f["inputs_dimensionless/E_star"]
+        del f["physical/scales/E_star"]
     idx = report(src, nom, os.path.join(work, "report_nominal"))
     check("NOMINAL" in idx and "xlabel=t [s]" in png_description(os.path.join(work, "report_nominal", "bands.png")),
           "report without per-sample scales: bands in s with the NOMINAL scales, said in index.md")
@@ -304,6 +307,17 @@ def main():
     check("recomputed from /inputs" in out, "summary without per-sample scale columns recomputes them from /inputs")
     d = compare_summary(tribomc, nom, ["p_max", "theta_max", "wear_final"], "scale columns missing")
     check(d.get("scales_source") == "recomputed", f"JSON scales_source = {d.get('scales_source')}")
+    # A file written before /physical/scales had its per-sample scales in /inputs_dimensionless: still read.
+    old = os.path.join(work, "old_layout.h5")
+    shutil.copy(ps, old)
+    with h5py.File(old, "a") as f:
+        for k in list(f["physical/scales"]):
+            f.move(f"physical/scales/{k}", f"inputs_dimensionless/{k}")
+        del f["physical"]
+    d = compare_summary(tribomc, old, ["p_max", "theta_max", "wear_final"], "scales in the old /inputs_dimensionless")
+    check(d.get("scales_source") == "columns", f"old layout: JSON scales_source = {d.get('scales_source')} (columns)")
+    idx = report(src, old, os.path.join(work, "report_old"))
+    check("NOMINAL" not in idx and "own scales" in idx, "report of the old layout converts with each row's own scales")
     bad = os.path.join(work, "unparsable.h5")
     shutil.copy(ps, bad)
     with h5py.File(bad, "a") as f:

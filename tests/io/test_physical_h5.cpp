@@ -1,5 +1,6 @@
 // Result-file helpers for scenes in physical units (issue 7): scales as root attributes with
-// units, /inputs_dimensionless mapped row by row from /inputs/values.
+// units, /inputs_dimensionless mapped row by row from /inputs/values, each row's own scales in
+// /physical/scales (and still read from /inputs_dimensionless, where older files have them).
 #include <catch2/catch.hpp>
 
 #include <cmath>
@@ -51,7 +52,8 @@ TEST_CASE("Scales and /inputs_dimensionless are written from the scene and read 
     for (std::size_t c = 0; c < m; ++c) CHECK(std::isnan(v[m + c]));      // map failed
     for (std::size_t c = 0; c < m; ++c) CHECK(std::isnan(v[2 * m + c]));  // not run
     // Per-sample t* differs from the nominal one when Omega (through f0) varies.
-    const auto ts = io::read_doubles(f, "inputs_dimensionless/t_star");
+    const auto ts = io::read_doubles(f, "physical/scales/t_star");
+    CHECK_FALSE(io::exists(f, "inputs_dimensionless/t_star"));
     REQUIRE(ts.size() == 3);
     model::Physical ph = *s.physical;
     ph.Omega = 44.0;
@@ -123,10 +125,10 @@ upper = 3.0e-7
     REQUIRE(io::has_sample_scales_h5(f));
     for (const char* c : io::kScaleAttrs) {
         INFO(c);
-        CHECK(io::exists(f, std::string("inputs_dimensionless/") + c));
+        CHECK(io::exists(f, std::string("physical/scales/") + c));
     }
     {
-        io::Handle d = io::open_dataset(f, "inputs_dimensionless/T_star");
+        io::Handle d = io::open_dataset(f, "physical/scales/T_star");
         CHECK(io::read_attr_string(d, "unit") == "K");
     }
     const auto sc = io::read_sample_scales_h5(f, 0, 3);
@@ -163,5 +165,19 @@ upper = 3.0e-7
     REQUIRE(one.size() == 1);
     CHECK(one[0].P_star == sc[1].P_star);
     f.close();
+    // A file written before /physical/scales holds the columns in /inputs_dimensionless: read alike.
+    {
+        io::Handle g = io::open_file(path, true);
+        for (const char* c : io::kScaleAttrs)
+            io::check(H5Lmove(g, (std::string("physical/scales/") + c).c_str(), g,
+                              (std::string("inputs_dimensionless/") + c).c_str(), H5P_DEFAULT, H5P_DEFAULT),
+                      "H5Lmove");
+        io::unlink(g, "physical");
+    }
+    io::Handle old = io::open_file(path, false);
+    REQUIRE(io::has_sample_scales_h5(old));
+    const auto so = io::read_sample_scales_h5(old, 0, 3);
+    for (std::size_t i = 0; i < 2; ++i) CHECK((so[i].P_star == sc[i].P_star && so[i].t_star == sc[i].t_star));
+    old.close();
     std::remove(path.c_str());
 }

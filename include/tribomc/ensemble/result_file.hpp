@@ -31,6 +31,10 @@
 
 #include "tribomc/io/h5.hpp"
 
+namespace tribomc::uq {
+class Design;
+}
+
 namespace tribomc::ensemble {
 
 constexpr std::size_t kReasonLength = 96;
@@ -56,9 +60,14 @@ struct FileMeta {
     std::int64_t seed = 0;
     std::string design;  // e.g. "mc", "sobol"
     std::int64_t n_ranks = 1;
+    /// The run's design: its saltelli or morris row structure goes to /design (design_h5.hpp).
+    const uq::Design* design_rows = nullptr;
 };
 
-/// Phase 1: create `path` (serial; call on one rank). Writes to path + ".tmp" and renames.
+/// Phase 1: create `path` (serial; call on one rank). Writes to path + ".tmp" and renames. The
+/// root attributes (the scene among them) reach the disk first, so that `tribomc run FILE.h5
+/// --resume` can read the scene from a FILE.h5.tmp that a kill left behind. Every dataset gets
+/// its `units` and `description` (dataset_docs.hpp).
 void create_result_file(const std::string& path, const Layout& layout, const FileMeta& meta);
 
 /// Read the layout back from an open file.

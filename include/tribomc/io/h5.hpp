@@ -94,6 +94,7 @@ Handle fixed_string_type(std::size_t length);                // NUL-padded
 void write_attr(hid_t obj, const std::string& name, const std::string& value);  // vlen string
 void write_attr(hid_t obj, const std::string& name, std::int64_t value);
 void write_attr(hid_t obj, const std::string& name, double value);
+void write_attr(hid_t obj, const std::string& name, const std::vector<std::string>& values);  // 1-D, vlen
 std::string read_attr_string(hid_t obj, const std::string& name);
 std::int64_t read_attr_int(hid_t obj, const std::string& name);
 double read_attr_double(hid_t obj, const std::string& name);
@@ -129,5 +130,7 @@ std::vector<std::int64_t> read_int64s(hid_t loc, const std::string& path);
 std::vector<std::string> read_strings(hid_t loc, const std::string& path);  // vlen or fixed
 /// Member names of a group, in HDF5's name order.
 std::vector<std::string> list_group(hid_t loc, const std::string& path);
+/// Paths ("/a/b/c") of every dataset below `loc` (a file or group), depth first in name order.
+std::vector<std::string> list_datasets(hid_t loc);
 
 }  // namespace tribomc::io

@@ -1,5 +1,6 @@
-// Result files of scenes in physical units (issue 7, DESIGN.md "The result file"): the scales as
-// root attributes with units, and /inputs_dimensionless next to /inputs (which holds the sampled
+// Result files of scenes in physical units (issue 7, docs/result-file.md): the nominal scales as
+// root attributes with units, each row's own scales in /physical/scales, and
+// /inputs_dimensionless (the rows mapped through eq. 15) next to /inputs (which holds the sampled
 // values in the units they were given: SI for physical keys). Serial HDF5: call on one rank, on
 // a file opened with the sec2 driver (the ensemble's finish phase).
 #pragma once
@@ -31,8 +32,9 @@ std::optional<model::Scales> read_scales_h5(hid_t file);
 /// /inputs_dimensionless/names (io::dimensionless_input_names) and /inputs_dimensionless/values
 /// (N × m float64): each row of /inputs/values mapped through eq. 15 (io::sample_params), NaN
 /// for rows not run yet (all-NaN inputs) or whose map fails (those samples are `failed` with
-/// reason invalid_physical:...). Also the per-sample scales /inputs_dimensionless/<scale> (N,
-/// float64, attribute `unit`) for every scale of kScaleAttrs whose nominal value is defined
+/// reason invalid_physical:...). Also the per-sample scales /physical/scales/<scale> (N,
+/// float64, attribute `unit`; files written before this group had them in /inputs_dimensionless,
+/// which the readers below still read) for every scale of kScaleAttrs whose nominal value is defined
 /// (T_star and t_T only with the heat group): each row's own t*, P*, T*, U0, V*, t_T, V0, f0, Δφ,
 /// E*, which differ from the nominal ones when scale-defining inputs are uncertain (Omega, kappa,
 /// F0 through f0 → t*, V*, E*; E1, nu1, U0, R1 → P*; U0, alpha1 → T*, ...). NaN where the
@@ -46,7 +48,7 @@ void write_inputs_dimensionless_h5(hid_t file, const Scene& s);
 bool has_sample_scales_h5(hid_t file);
 
 /// The per-sample scales of rows [row0, row0 + n): one model::Scales per row from the
-/// /inputs_dimensionless/<scale> columns (NaN for rows not run or outside the map's domain);
+/// /physical/scales/<scale> columns (or /inputs_dimensionless/<scale> in older files) (NaN for rows not run or outside the map's domain);
 /// the fields without a column (alpha0, mu0, gamma; T_star, t_T of a scene without heat) keep
 /// the root attributes' nominal values. Convert a result with model::result_unit(name, row's
 /// Scales). Throws std::runtime_error unless has_sample_scales_h5(file).
