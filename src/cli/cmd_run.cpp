@@ -1,4 +1,5 @@
-// `tribomc run SCENE [--set KEY=VALUE]... [--out FILE.h5] [--resume | --force] [--quiet]`
+// `tribomc run SCENE [--set KEY=VALUE]... [--out FILE.h5] [--resume | --force] [--quiet]`, or
+// `tribomc run FILE.h5 --resume` (the scene stored in the file)
 // (DESIGN.md "Command line"): the MPI ensemble. MPI is initialised here only, so every other
 // subcommand works without mpirun; `tribomc run` started without mpirun is a 1-rank MPI program.
 #include <mpi.h>
@@ -163,7 +164,9 @@ tribomc::cli::Registrar reg(30, [](CLI::App& app) {
     auto o = std::make_shared<tribomc::ensemble::RunOptions>();
     CLI::App* sub = app.add_subcommand(
         "run", "Run the ensemble of a scene (mpirun -n R tribomc run SCENE) into an HDF5 result file");
-    sub->add_option("SCENE", o->scene_path, "Scene file (TOML)")->required();
+    sub->add_option("SCENE", o->scene_path,
+                    "Scene file (TOML), or a result file FILE.h5: its stored scene (run FILE.h5 --resume continues it)")
+        ->required();
     sub->add_option("--set", o->sets, "Override a scene key: KEY=VALUE with a dotted key (repeatable)");
     sub->add_option("--out", o->out, "Result file (default: the scene's name with .h5, here)");
     CLI::Option* resume = sub->add_flag(
@@ -176,11 +179,14 @@ tribomc::cli::Registrar reg(30, [](CLI::App& app) {
         ->check(CLI::Range(1, 1 << 30));
     sub->add_option("--min-chunk", o->chunks.min_chunk, "Smallest chunk (raise it for very cheap samples on many ranks)")
         ->check(CLI::Range(1, 1 << 30));
-    sub->add_option("--events-cap", o->events_cap,
+    CLI::Option* cap = sub->add_option("--events-cap", o->events_cap,
                     "With outputs.events: events stored per sample (the first ones; the rest are counted in "
-                    "/events/dropped). Default 1000; a resumed run must use the file's cap")
+                    "/events/dropped). Default 1000, or the file's cap when resuming")
         ->check(CLI::Range(std::int64_t{0}, std::int64_t{1} << 40));
-    sub->callback([o] { tribomc::cli::set_exit_code(run_command(*o)); });
+    sub->callback([o, cap] {
+        o->events_cap_given = cap->count() > 0;
+        tribomc::cli::set_exit_code(run_command(*o));
+    });
 });
 
 }  // namespace

@@ -3,8 +3,11 @@
 #include <algorithm>
 #include <fmt/core.h>
 
+#include <unistd.h>
+
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <memory>
 #include <optional>
 #include <string>
@@ -353,6 +356,26 @@ void to_physical_units(Summary& s) {
     }
 }
 
+// The command that finishes an incomplete file: its own scene (`run FILE.h5 --resume`), as many
+// ranks as the run that created it, this binary. As root Open MPI needs two variables to start.
+std::string shell_word(const std::string& w) {
+    const bool plain = !w.empty() && w.find_first_not_of("ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789_./:=+-") ==
+                                         std::string::npos;
+    if (plain) return w;
+    std::string q = "'";
+    for (char c : w) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
+    return q + "'";
+}
+
+std::string resume_command(const Summary& s) {
+    std::error_code ec;
+    const std::filesystem::path self = std::filesystem::read_symlink("/proc/self/exe", ec);
+    const std::string bin = ec ? std::string("tribomc") : self.string();
+    const std::string root = ::geteuid() == 0 ? "OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 " : "";
+    return fmt::format("{}mpiexec -q -n {} {} run {} --resume", root, std::max<std::int64_t>(s.n_ranks, 1), shell_word(bin),
+                       shell_word(s.file));
+}
+
 std::string num(double x) { return std::isfinite(x) ? fmt::format("{:.6g}", x) : std::string("-"); }
 std::string num4(double x) { return std::isfinite(x) ? fmt::format("{:.4g}", x) : std::string("-"); }
 
@@ -365,7 +388,18 @@ double quantile_at(const ScalarSummary& x, double level) {
 void print_tables(const Summary& s) {
     fmt::print("{}: tribomc {} ({}), design {}, seed {}, {} samples, {} ranks, {:.3g} s, {}\n", s.file, s.version,
                s.commit, s.design, s.seed, s.n_samples, s.n_ranks, s.wall, s.complete ? "complete" : "INCOMPLETE");
-    fmt::print("samples: {} ok, {} failed, {} not run\n\n", s.ok, s.failed, s.pending);
+    fmt::print("samples: {} ok, {} failed, {} not run\n", s.ok, s.failed, s.pending);
+    if (!s.complete) {
+        if (s.pending > 0)
+            fmt::print("INCOMPLETE: {} of {} rows not yet run (the run was killed, or is still running); the statistics\n"
+                       "below are absent or partial. Finish the file (only the missing rows are computed) with:\n",
+                       s.pending, s.n_samples);
+        else
+            fmt::print("INCOMPLETE: every row is done, but the final phase (/summary, /sensitivity) did not finish.\n"
+                       "Finish the file (nothing is recomputed) with:\n");
+        fmt::print("  {}\n", resume_command(s));
+    }
+    fmt::print("\n");
     if (s.physical_units) {
         fmt::print("physical units, nominal scales: t_star = {} s, P_star = {} Pa, T_star = {} K, U0 = {} m, V_star = {} m/s\n",
                    num(s.scales->t_star), num(s.scales->P_star), num(s.scales->T_star), num(s.scales->U0),
@@ -528,6 +562,7 @@ void print_json(const Summary& s) {
         w.end_object();
     }
     w.key("status").begin_object().field("ok", s.ok).field("failed", s.failed).field("not_run", s.pending).end_object();
+    if (!s.complete) w.key("resume").begin_object().field("rows_remaining", s.pending).field("command", resume_command(s)).end_object();
     w.key("scalars").begin_object();
     for (const auto& x : s.scalars) {
         w.key(x.name).begin_object();

@@ -1,10 +1,13 @@
 #include "tribomc/ensemble/result_file.hpp"
 
 #include <cerrno>
+#include <chrono>
 #include <cmath>
+#include <cstdlib>
 #include <cstdio>
 #include <cstring>
 #include <limits>
+#include <thread>
 
 #include "tribomc/ensemble/dataset_docs.hpp"
 #include "tribomc/ensemble/design_h5.hpp"
@@ -48,8 +51,14 @@ void create_result_file(const std::string& path, const Layout& L, const FileMeta
         io::write_attr(f, "n_ranks", meta.n_ranks);
         io::write_attr(f, "complete", std::int64_t{0});
         io::write_attr(f, "wall_seconds", 0.0);
-        // The scene on disk before the (possibly long) allocation of the row datasets: a run
-        // killed from here on leaves OUT.tmp with its scene, which --resume reads.
+        if (L.events) {
+            // Only the group and its cap while running: the flat arrays are sized and written in
+            // the final phase from the staging files (events.hpp).
+            Handle g = io::create_group(f, "events");
+            io::write_attr(g, "cap", L.events_cap);
+        }
+        // The scene (and the event cap) on disk before the possibly long allocation of the row
+        // datasets: a run killed from here on leaves OUT.tmp with them, which --resume reads.
         check(H5Fflush(f, H5F_SCOPE_GLOBAL), "H5Fflush");
 
         const auto N = static_cast<hsize_t>(L.n);
@@ -78,12 +87,11 @@ void create_result_file(const std::string& path, const Layout& L, const FileMeta
                 io::create_dataset(f, "series/" + name, H5T_IEEE_F64LE, {N, T}, &kNaN,
                                    {std::min<hsize_t>(kSeriesChunkRows, std::max<hsize_t>(N, 1)), T});
         }
-        if (L.events) {
-            // Only the group and its cap while running: the flat arrays are sized and written in
-            // the final phase from the staging files (events.hpp).
-            Handle g = io::create_group(f, "events");
-            io::write_attr(g, "cap", L.events_cap);
-        }
+        // Test hook (TRIBOMC_TEST_PAUSE_CREATE=SECONDS): pause with every row dataset allocated but
+        // not flushed, so that a test can kill the run while it creates the file
+        // (tests/ensemble/resume_from_file.sh).
+        if (const char* pause = std::getenv("TRIBOMC_TEST_PAUSE_CREATE"))
+            std::this_thread::sleep_for(std::chrono::duration<double>(std::atof(pause)));
         if (meta.design_rows) write_design_h5(f, *meta.design_rows);
         describe_datasets(f);
         check(H5Fflush(f, H5F_SCOPE_GLOBAL), "H5Fflush");

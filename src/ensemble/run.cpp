@@ -28,9 +28,11 @@
 #include "tribomc/io/physical_io.hpp"
 #include "tribomc/ensemble/result_file.hpp"
 #include "tribomc/ensemble/sampler.hpp"
+#include "tribomc/ensemble/scene_source.hpp"
 #include "tribomc/ensemble/sensitivity_pass.hpp"
 #include "tribomc/ensemble/target.hpp"
 #include "tribomc/io/scene.hpp"
+#include "tribomc/io/scene_diff.hpp"
 #include "tribomc/model/errors.hpp"
 #include "tribomc/model/params.hpp"
 #include "tribomc/model/test_models.hpp"
@@ -111,10 +113,21 @@ struct SetupError {
     }
 };
 
-std::string read_text(const std::string& path) {
-    std::string text, why;
-    if (!io::read_scene_text(path, text, why)) throw ConfigError("SCENE", path, "a readable TOML scene file", why);
-    return text;
+/// --resume of a file made from another scene: every key that differs, with both values.
+ConfigError scene_mismatch(const std::string& out, const std::string& file_scene, const std::string& scene) {
+    std::string what = "the file's scene differs from this scene";
+    try {
+        const auto d = io::scene_differences(file_scene, scene, out + ":scene", "the scene");
+        if (!d.empty())
+            what = fmt::format("this scene differs from the file's in {} key{}: {}", d.size(), d.size() == 1 ? "" : "s",
+                               io::describe_differences(d, "file"));
+    } catch (const ConfigError&) {
+        // a file scene this version cannot read as TOML: the plain statement above
+    }
+    return ConfigError("--resume", out,
+                       "a file made from the same scene and --set values; `tribomc run " + out +
+                           " --resume` continues it with its own scene",
+                       what);
 }
 
 /// Evaluates one row: the scene's nominal problem with the row's inputs set, solved (or a test
@@ -502,18 +515,22 @@ RunReport run_ensemble(MPI_Comm comm, const RunOptions& o) {
 
     // 1. The scene: rank 0 reads the text, every rank parses it (deterministic: all ranks agree,
     //    or all throw the same ConfigError).
+    //    The scene may be a result file's own (`run FILE.h5 --resume`, scene_source.hpp).
     SetupError err;
-    std::string text;
+    SceneSource src;
     if (rank == 0) {
         try {
-            text = read_text(o.scene_path);
+            src = scene_source(o);
         } catch (const ConfigError& e) {
             err.capture(e);
         }
     }
     err.share(comm);
-    bcast_string(comm, text);
-    const io::Scene scene = io::parse_scene(text, o.scene_path, o.sets);
+    bcast_string(comm, src.text);
+    bcast_string(comm, src.origin);
+    bcast_string(comm, src.out);
+    MPI_Bcast(&src.events_cap, 1, MPI_INT64_T, 0, comm);
+    const io::Scene scene = io::parse_scene(src.text, src.origin, o.sets);
     // A stop-on-target run ([design.target], target.hpp) allocates the rows of its whole budget and
     // computes them batch by batch; without a target the plan is one batch of design.samples.
     const TargetPlan plan = plan_target(scene);
@@ -530,14 +547,15 @@ RunReport run_ensemble(MPI_Comm comm, const RunOptions& o) {
         L.series_tau = eval.grid();
     }
     L.events = scene.problem.outputs.events;
-    L.events_cap = o.events_cap;
+    // A result file as the scene: its own event cap unless --events-cap says otherwise.
+    L.events_cap = o.events_cap_given || src.events_cap < 0 ? o.events_cap : src.events_cap;
     FileMeta meta;
     meta.scene = scene.text;
     meta.seed = static_cast<std::int64_t>(scene.design.seed);
     meta.design = sampler.design_name();
     meta.n_ranks = size;
     meta.design_rows = &sampler.design();
-    rep.out = o.out.empty() ? default_output_path(o.scene_path) : o.out;
+    rep.out = src.out;
     rep.n_samples = L.n;
 
     // 2. The file (rank 0): create it, or check and scan it for --resume.
@@ -588,13 +606,13 @@ RunReport run_ensemble(MPI_Comm comm, const RunOptions& o) {
                         throw ConfigError("--out", rep.out, "a result file of tribomc run", "no scene attribute");
                     const FileInfo info = read_file_info(f);
                     complete_before = info.complete ? 1 : 0;
-                    if (info.meta.scene != meta.scene)
-                        throw ConfigError("--resume", rep.out, "a file made from the same scene and --set values",
-                                          "the file's scene attribute differs from this scene");
+                    if (info.meta.scene != meta.scene) throw scene_mismatch(rep.out, info.meta.scene, meta.scene);
                     if (info.meta.seed != meta.seed)
                         throw ConfigError("--resume", rep.out, "a file made with the same design.seed",
                                           "seed " + std::to_string(info.meta.seed) + " in the file");
                     const Layout FL = read_layout(f);
+                    // Nothing to retype: without --events-cap a resumed run stores events as the file does.
+                    if (L.events && FL.events && !o.events_cap_given) L.events_cap = FL.events_cap;
                     if (!same_layout(FL, L))
                         throw ConfigError("--resume", rep.out, "a file with this scene's inputs and outputs",
                                           "different datasets");
@@ -642,6 +660,9 @@ RunReport run_ensemble(MPI_Comm comm, const RunOptions& o) {
                                       std::string("cannot be read: ") + e.what());
                 }
             } else {
+                if (src.from_partial && !o.quiet)
+                    std::fprintf(stderr, "tribomc run: %s was killed while being created: starting it again from the scene "
+                                         "stored in %s.tmp\n", rep.out.c_str(), rep.out.c_str());
                 if (exists) fs::remove(rep.out);
                 // Staging files (and a half-finished copy) of an earlier file of this name belong
                 // to no file now.
@@ -666,6 +687,7 @@ RunReport run_ensemble(MPI_Comm comm, const RunOptions& o) {
     MPI_Bcast(&run_id, 1, MPI_INT, 0, comm);
     MPI_Bcast(&stage_events, 1, MPI_INT, 0, comm);
     MPI_Bcast(&complete_before, 1, MPI_INT, 0, comm);
+    MPI_Bcast(&L.events_cap, 1, MPI_INT64_T, 0, comm);
     rep.resumed = resumed;
     // A complete target run resumed: its unneeded batches stay "not yet run" (status −1) and its
     // /convergence history is kept as it is.

@@ -123,3 +123,12 @@ add_test(NAME "result file: every dataset has units and a description; /design m
          COMMAND ${_py3} ${CMAKE_CURRENT_SOURCE_DIR}/check_attributes.py $<TARGET_FILE:tribomc> ${CMAKE_CURRENT_BINARY_DIR}/attributes)
 set_tests_properties("result file: every dataset has units and a description; /design marks saltelli blocks and morris steps"
                      PROPERTIES ENVIRONMENT "${TRIBOMC_TEST_ENV}" TIMEOUT 180)
+
+# Resume from the file alone (docs/result-file.md "Resuming"): `run FILE.h5 --resume` after a kill
+# in the row phase (the command `summary` prints) and after a kill while creating the file (only
+# FILE.h5.tmp left); a mismatching scene names every differing key.
+add_test(NAME "ensemble: run FILE.h5 --resume continues a killed file from its stored scene, also from FILE.h5.tmp"
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/resume_from_file.sh $<TARGET_FILE:tribomc>
+                 ${CMAKE_CURRENT_SOURCE_DIR}/scenes/kill.toml ${CMAKE_CURRENT_BINARY_DIR}/resume_from_file)
+set_tests_properties("ensemble: run FILE.h5 --resume continues a killed file from its stored scene, also from FILE.h5.tmp"
+                     PROPERTIES ENVIRONMENT "${TRIBOMC_TEST_ENV}" TIMEOUT 180)

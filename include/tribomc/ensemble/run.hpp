@@ -22,6 +22,8 @@
 namespace tribomc::ensemble {
 
 struct RunOptions {
+    /// The scene file, or a result file whose stored scene is run (`run FILE.h5 --resume`,
+    /// scene_source.hpp; the output is then FILE.h5 unless --out says otherwise).
     std::string scene_path;
     std::vector<std::string> sets;  // --set KEY=VALUE
     /// Output file; empty: the scene's file name with .h5 (in the working directory).
@@ -39,6 +41,8 @@ struct RunOptions {
     /// --events-cap: events stored per sample when outputs.events is on (the first ones; the rest
     /// are counted in /events/dropped). A resumed run must use the cap the file was started with.
     std::int64_t events_cap = kDefaultEventsCap;
+    /// --events-cap given on the command line; without it a resumed run takes the file's cap.
+    bool events_cap_given = false;
 };
 
 /// What a run did (significant on rank 0; the per-rank vectors are gathered there).
