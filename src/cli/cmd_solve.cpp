@@ -1,6 +1,7 @@
 // `tribomc solve SCENE [--set KEY=VALUE]... [--times T1,T2,...] [--json] [--out FILE.h5]`: one
 // trajectory at the scene's nominal parameters; `tribomc solve FILE.h5 --sample I [--json]`
-// replays sample I of an ensemble file with its full event log (DESIGN.md "Command line").
+// replays sample I of an ensemble file with its full event log (DESIGN.md "Command line");
+// `--sample argmax:OUTPUT` / `argmin:OUTPUT` the extreme one, `--events all` the whole text log.
 #include <hdf5.h>
 
 #include <algorithm>
@@ -17,8 +18,11 @@
 #include <string>
 #include <vector>
 
+#include <fmt/format.h>
+
 #include "tribomc/cli/command.hpp"
 #include "tribomc/io/h5.hpp"
+#include "tribomc/io/h5_extremes.hpp"
 #include "tribomc/io/h5_read.hpp"
 #include "tribomc/io/json.hpp"
 #include "tribomc/io/scene.hpp"
@@ -39,8 +43,10 @@ struct SolveArgs {
     std::string times;
     bool json = false;
     std::string out;
-    std::string sample_text;       // --sample I as given
+    std::string sample_text;       // --sample I (or argmax:OUTPUT, argmin:OUTPUT) as given
     long long sample = kNoSample;  // parsed: kNoSample when not given; any given value is checked
+    std::string extreme;           // "argmax:OUTPUT" / "argmin:OUTPUT": resolved against the file
+    std::string events = "20";     // --events N (the first and last N of the text log) or all
     int repeat = 1;                // --repeat N: solve N times in this process (timing)
 };
 
@@ -64,7 +70,9 @@ void check_out_path(const std::string& out) {
 // named as given); read_stored_sample checks 0 <= I < N against the file.
 long long parse_sample(const std::string& t) {
     if (t.empty()) return kNoSample;
-    const std::string allowed = "an index 0 <= I < N, N the result file's number of samples";
+    if (t.rfind("argmax:", 0) == 0 || t.rfind("argmin:", 0) == 0) return 0;  // resolved in run_solve
+    const std::string allowed =
+        "an index 0 <= I < N (N the result file's number of samples), or argmax:OUTPUT / argmin:OUTPUT";
     errno = 0;
     char* end = nullptr;
     const long long v = std::strtoll(t.c_str(), &end, 10);
@@ -147,7 +155,18 @@ void write_result_json(io::JsonWriter& w, const solver::Problem& pr, const solve
     w.end_object();
 }
 
-void print_human(const solver::Problem& pr, const solver::SampleResult& r, const std::string& origin) {
+// --events: "all", or N >= 0 (the text log shows the first and last N events of a longer log).
+std::size_t parse_events(const std::string& t) {
+    if (t == "all") return std::numeric_limits<std::size_t>::max() / 2;
+    errno = 0;
+    char* end = nullptr;
+    const long long v = std::strtoll(t.c_str(), &end, 10);
+    if (end == t.c_str() || *end != '\0' || errno == ERANGE || v < 0)
+        throw ConfigError("--events", t, "all, or a count N >= 0 (the first and last N events are printed)");
+    return static_cast<std::size_t>(v);
+}
+
+void print_human(const solver::Problem& pr, const solver::SampleResult& r, const std::string& origin, std::size_t show) {
     const auto& m = pr.params;
     std::printf("# %s: one trajectory over tau in [0, %g]\n", origin.c_str(), pr.solver.horizon);
     std::printf("params: eps=%g omega1=%g omega0_sq=%g eta0=%g k=%g gamma1=%g kw=%g Bi=%g omega_t=%g x0=%g v0=%g h_U=%s\n",
@@ -158,11 +177,13 @@ void print_human(const solver::Problem& pr, const solver::SampleResult& r, const
     std::printf("orbit: %s", solver::to_string(r.orbit.cls));
     if (std::isfinite(r.orbit.period)) std::printf(", period %.10g", r.orbit.period);
     std::printf(", pattern \"%s\"\n", r.orbit.pattern.c_str());
-    const std::size_t show = 20;
-    std::printf("events (%zu):\n  %-22s %-16s %4s %20s %20s\n", r.events.size(), "tau", "kind", "stop", "v_before", "v_after");
+    const bool cut = r.events.size() > 2 * show;
+    std::printf("events (%zu%s):\n  %-22s %-16s %4s %20s %20s\n", r.events.size(),
+                cut ? (", the first and last " + std::to_string(show) + "; --events all prints every one").c_str() : "",
+                "tau", "kind", "stop", "v_before", "v_after");
     for (std::size_t i = 0; i < r.events.size(); ++i) {
-        if (i == show && r.events.size() > 2 * show) {
-            std::printf("  ... %zu more ...\n", r.events.size() - 2 * show);
+        if (i == show && cut) {
+            std::printf("  ... %zu more (--events all prints them, --json too) ...\n", r.events.size() - 2 * show);
             i = r.events.size() - show;
         }
         const auto& e = r.events[i];
@@ -251,7 +272,7 @@ void replay_test_model(const SolveArgs& a, const model::Params& p, const io::Sto
     for (const auto& name : model::test_model_inputs(p)) {
         std::size_t k = 0;
         while (k < st.names.size() && st.names[k] != name) ++k;
-        if (k == st.names.size()) throw ConfigError("--sample", std::to_string(a.sample), "a file with input " + name);
+        if (k == st.names.size()) throw ConfigError("--sample", std::to_string(st.index), "a file with input " + name);
         xs.push_back(st.inputs[k]);
     }
     const double y = model::test_model_output(p, xs);
@@ -264,7 +285,7 @@ void replay_test_model(const SolveArgs& a, const model::Params& p, const io::Sto
         w.end_object().key("scalars").begin_object().field("y", y).end_object().end_object();
         std::printf("%s\n", w.str().c_str());
     } else {
-        std::printf("# %s sample %lld (test model)\n", a.input.c_str(), a.sample);
+        std::printf("# %s sample %lld (test model)\n", a.input.c_str(), static_cast<long long>(st.index));
         for (std::size_t k = 0; k < st.names.size(); ++k) std::printf("  %s = %.17g\n", st.names[k].c_str(), st.inputs[k]);
         std::printf("scalars:\n  y %.17g\n", y);
     }
@@ -281,7 +302,19 @@ void run_solve(const SolveArgs& a) {
     std::optional<model::Physical> phys;  // [physical]: the values this trajectory ran at (issue 7)
     if (replay) {
         io::require_hdf5_file(a.input, "an HDF5 result file of `tribomc run` (with --sample)");
-        const auto st = io::read_stored_sample(a.input, a.sample);
+        long long index = a.sample;
+        std::string picked;  // "argmax:p_max = 1.87" for an extreme sample
+        if (!a.extreme.empty()) {
+            const bool largest = a.extreme.rfind("argmax:", 0) == 0;
+            const std::string output = a.extreme.substr(7);
+            const io::Extremes e = io::extreme_rows(a.input, output, 1, largest, "--sample", a.extreme);
+            if (e.rows.empty())
+                throw ConfigError("--sample", a.extreme, "argmax:/argmin: of an output with at least one ok sample",
+                                  "no ok sample has a value of " + output);
+            index = e.rows.front().index;
+            picked = fmt::format(" ({} = {})", a.extreme, e.rows.front().value);
+        }
+        const auto st = io::read_stored_sample(a.input, index);
         sc = io::parse_scene(st.scene, a.input + ":scene", a.sets);
         pr = sc.problem;
         if (pr.params.kind != model::ModelKind::Bush) {  // a test model: y from its inputs, as the run does
@@ -291,9 +324,9 @@ void run_solve(const SolveArgs& a) {
         // Physical inputs (issue 7) are mapped through eq. 15 exactly as the run mapped them.
         const std::string why = io::sample_params(sc, st.names, st.inputs.data(), pr.params);
         if (!why.empty())
-            throw ConfigError("--sample", std::to_string(a.sample), "a sample whose inputs map to a valid model", why);
+            throw ConfigError("--sample", std::to_string(index), "a sample whose inputs map to a valid model", why);
         phys = io::sample_physical(sc, st.names, st.inputs.data());
-        origin = a.input + " sample " + std::to_string(a.sample);
+        origin = a.input + " sample " + std::to_string(index) + picked;
     } else {
         if (io::is_result_file(a.input))
             throw ConfigError("--sample", "(missing)", "an index 0 <= I < N: replaying a result file needs --sample I");
@@ -343,7 +376,7 @@ void run_solve(const SolveArgs& a) {
         write_result_json(w, pr, r, phys ? &*phys : nullptr);
         std::printf("%s\n", w.str().c_str());
     } else {
-        print_human(pr, r, origin);
+        print_human(pr, r, origin, parse_events(a.events));
     }
     if (!a.out.empty()) write_h5(a.out, sc, r);
     std::fflush(stdout);
@@ -359,12 +392,18 @@ const cli::Registrar reg(20, [](CLI::App& app) {
     cmd->add_option("--times", args.times, "output times T1,T2,... for the series (default: the scene's [outputs])");
     cmd->add_flag("--json", args.json, "print one JSON object: params, effects, status, events, orbit, series, scalars, work");
     cmd->add_option("--out", args.out, "also write the trajectory (series, events, scalars) to FILE.h5");
-    cmd->add_option("--sample", args.sample_text, "replay sample I of the result file INPUT with its full event log");
+    cmd->add_option("--sample", args.sample_text,
+                    "replay sample I of the result file INPUT with its full event log; argmax:OUTPUT or argmin:OUTPUT "
+                    "replays the ok sample with the largest or smallest OUTPUT (ties: the lower index)");
+    cmd->add_option("--events", args.events,
+                    "text output: all, or N to print the first and last N events (default 20); --json has every event");
     cmd->add_option("--repeat", args.repeat,
                     "solve N times in this process and report the median wall time of solves 2..N (work.wall_seconds_warm; "
                     "1 <= N <= 100000)");
     cmd->callback([] {
         args.sample = parse_sample(args.sample_text);
+        if (args.sample != kNoSample && args.sample_text.rfind("arg", 0) == 0) args.extreme = args.sample_text;
+        parse_events(args.events);  // a bad --events is bad input before any work
         if (args.repeat < 1 || args.repeat > 100000)
             throw ConfigError("--repeat", std::to_string(args.repeat), "1 <= N <= 100000");
         run_solve(args);

@@ -1,4 +1,4 @@
-// `tribomc summary FILE.h5 [--json]`: the statistics stored in a result file (DESIGN.md
+// `tribomc summary FILE.h5 [--json] [--top OUTPUT [N]]`: the statistics stored in a result file (DESIGN.md
 // "/summary", "/sensitivity"), as tables, or one JSON object with --json. Serial HDF5, no MPI.
 #include <algorithm>
 #include <fmt/core.h>
@@ -13,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "summary_top.hpp"
 #include "tribomc/cli/command.hpp"
 #include "tribomc/ensemble/sampler.hpp"
 #include "tribomc/ensemble/target.hpp"
@@ -647,6 +648,7 @@ tribomc::cli::Registrar reg(40, [](CLI::App& app) {
     auto path = std::make_shared<std::string>();
     auto json = std::make_shared<bool>(false);
     auto units = std::make_shared<std::string>("dimensionless");
+    auto top = std::make_shared<std::vector<std::string>>();
     CLI::App* sub = app.add_subcommand("summary", "Print the statistics and rankings stored in a result file");
     sub->add_option("FILE", *path, "Result file of tribomc run (HDF5)")->required();
     sub->add_flag("--json", *json, "One JSON object on stdout instead of tables");
@@ -654,7 +656,16 @@ tribomc::cli::Registrar reg(40, [](CLI::App& app) {
                     "dimensionless (default) or physical: pressure in Pa, temperature rise in K, wear in m, time in s "
                     "(a scene with [physical])")
         ->check(CLI::IsMember({"dimensionless", "physical"}));
-    sub->callback([path, json, units] {
+    sub->add_option("--top", *top,
+                    "OUTPUT [N]: only the N samples (default 10) with the largest OUTPUT, with their inputs; indices "
+                    "0-based as solve --sample takes them")
+        ->expected(1, 2);
+    sub->callback([path, json, units, top] {
+        if (!top->empty()) {
+            tribomc::cli::print_top(*path, *top, *json, *units == "physical");
+            tribomc::cli::set_exit_code(tribomc::cli::kOk);
+            return;
+        }
         Summary s;
         try {
             s = load(*path);

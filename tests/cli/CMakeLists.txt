@@ -31,3 +31,10 @@ add_test(NAME "cli: solve --json of a [physical] scene carries physical, scales,
          COMMAND sh -c "$<TARGET_FILE:tribomc> solve ${_bronze} --json > solve_phys.json && $<TARGET_FILE:tribomc> check ${_bronze} --json > check_phys.json && $<TARGET_FILE:tribomc> solve ${_scene} --json > solve_dimless.json && ${_py} ${CMAKE_CURRENT_SOURCE_DIR}/check_solve_physical.py solve_phys.json check_phys.json solve_dimless.json")
 set_tests_properties("cli: solve --json of a [physical] scene carries physical, scales, units and the scalars in SI units"
                      PROPERTIES LABELS cli WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+# Extremes and events (issue 18 item 6): summary --top, solve --sample argmax:/argmin:, --events all,
+# against numpy on the file (ties to the lower index).
+add_test(NAME "cli: summary --top and solve --sample argmax:/argmin: find the extreme samples numpy finds; --events all"
+         COMMAND ${_py} ${CMAKE_CURRENT_SOURCE_DIR}/check_extremes.py $<TARGET_FILE:tribomc>
+                 ${CMAKE_SOURCE_DIR}/ensembles/default.toml ${CMAKE_CURRENT_BINARY_DIR}/extremes)
+set_tests_properties("cli: summary --top and solve --sample argmax:/argmin: find the extreme samples numpy finds; --events all"
+  PROPERTIES LABELS cli ENVIRONMENT "${TRIBOMC_TEST_ENV}" TIMEOUT 120)
