@@ -3,7 +3,7 @@
 
 Usage: /usr/bin/python3 scripts/plot_work_precision.py DIR/work_precision.csv OUT.png
 
-Two panels, error of p and of theta(1,.) (MODEL.md's norm, max over the output grid) against the
+Two panels, error of p and of theta(1,.) (the error norm of docs/work-precision.md, max over the output grid) against the
 median CPU time per run (WP_TIME=wall_median_s: wall time), log-log, one line per method; the default settings as a star, the
 confirming method's difference to the reference as a dotted floor. Runs whose events do not match
 the reference's are drawn as open markers at their error.

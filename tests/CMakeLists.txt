@@ -22,3 +22,8 @@ foreach(room model solver uq io ensemble cli hardening)
     add_subdirectory(${room})
   endif()
 endforeach()
+
+# The documentation links only to files in the repository (issue 18): every relative link and
+# anchor in README.md and docs/*.md resolves.
+add_test(NAME "docs: every relative link in README.md and docs/*.md resolves inside the repository"
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/docs/check_links.py ${CMAKE_SOURCE_DIR})

@@ -103,7 +103,7 @@ struct Summary {
     std::optional<model::Scales> scales;  // root attributes of a scene with [physical] (issue 7)
     bool physical_units = false;          // --units physical applied
     bool per_sample = false;              // ... with each row's own scales
-    std::string scales_source;            // "columns" (/inputs_dimensionless/<scale>), "recomputed" (from /inputs), "nominal"
+    std::string scales_source;            // "columns" (/physical/scales/<scale>), "recomputed" (from /inputs), "nominal"
     std::vector<ScaleRange> scale_ranges; // per-sample scales over the rows that count
 };
 
@@ -253,7 +253,7 @@ Summary load(const std::string& path) {
 // rows /summary counts (ok rows that are draws of the input distribution:
 // Sampler::counts_for_summary), with the same estimators (uq: Student-t mean CI at
 // sensitivity.level, type-7 quantiles at the stored levels). The row scales are the file's
-// /inputs_dimensionless/<scale> columns (the run's final phase), or, in a file without them
+// /physical/scales/<scale> columns (the run's final phase), or, in a file without them
 // (written before they existed), recomputed from /inputs with the scene's own eq. 15 map
 // (io::sample_scales_h5). Only a scene that no longer parses falls back to the nominal scales,
 // exact when no scale-defining input is uncertain; the output says which was done.
@@ -407,7 +407,7 @@ void print_tables(const Summary& s) {
                    num(s.scales->V_star));
         if (s.per_sample) {
             fmt::print("each sample converted with its own scales ({}); statistics of the converted values\n",
-                       s.scales_source == "columns" ? "/inputs_dimensionless/<scale>"
+                       s.scales_source == "columns" ? "/physical/scales/<scale>"
                                                     : "recomputed from /inputs through eq. 15: the file has no per-sample scale columns");
             for (const auto& r : s.scale_ranges)
                 if (std::isfinite(r.min) && r.max > r.min)

@@ -38,3 +38,11 @@ foreach(mode disk-create disk-finish vanished one-rank)
   set_tests_properties("hardening: fault ${mode} ends a 2-rank run with a clear message and a non-zero exit"
                        PROPERTIES ENVIRONMENT "${TRIBOMC_TEST_ENV}" TIMEOUT 300 LABELS "hardening;mpi")
 endforeach()
+
+# One line per error under mpiexec (issue 18 item 8): `bash jobs/local.sh BAD.toml OUT.h5` prints
+# tribomc's one line and exits 2; too many ranks for the slots, and a silent mpiexec failure, say so.
+add_test(NAME "hardening: jobs/local.sh with a bad scene prints one line and exits 2 (mpiexec -q), slots checked"
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/mpiexec_one_line.sh $<TARGET_FILE:tribomc> ${CMAKE_SOURCE_DIR}
+                 ${CMAKE_CURRENT_BINARY_DIR}/one_line)
+set_tests_properties("hardening: jobs/local.sh with a bad scene prints one line and exits 2 (mpiexec -q), slots checked"
+                     PROPERTIES ENVIRONMENT "${TRIBOMC_TEST_ENV}" TIMEOUT 120 LABELS "hardening;mpi")
