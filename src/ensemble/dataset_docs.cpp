@@ -246,6 +246,17 @@ const char* scale_unit(std::string_view name) {
     return nullptr;
 }
 
+// True when the dataset has exactly these attributes already (a per-column `units` array is
+// never compared: written again).
+bool already_described(hid_t ds, const DatasetDoc& d) {
+    if (!io::has_attr(ds, "units") || !io::has_attr(ds, "description")) return false;
+    try {
+        return io::read_attr_string(ds, "units") == d.units && io::read_attr_string(ds, "description") == d.description;
+    } catch (const io::H5Error&) {
+        return false;  // not a single string (the per-column array)
+    }
+}
+
 }  // namespace
 
 std::optional<std::string> quantity_units(const std::string& name) {
@@ -307,6 +318,7 @@ std::vector<std::string> describe_datasets(hid_t file) {
             continue;
         }
         io::Handle ds = io::open_dataset(file, path);
+        if (already_described(ds, *doc)) continue;  // written at creation: the final phase skips it
         if (path == "/inputs/values") {
             io::write_attr(ds, "units", input_units(io::read_strings(file, "inputs/names")));
         } else if (path == "/inputs_dimensionless/values") {

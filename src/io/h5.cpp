@@ -530,22 +530,17 @@ std::vector<std::string> list_group(hid_t loc, const std::string& path) {
 }
 
 namespace {
-void collect_datasets(hid_t loc, const std::string& prefix, std::vector<std::string>& out) {
-    for (const auto& name : list_group(loc, prefix.empty() ? "/" : prefix)) {
-        const std::string path = prefix + "/" + name;
-        const hid_t o = H5Oopen(loc, path.c_str(), H5P_DEFAULT);
-        if (o < 0) fail("opening object", loc, path);
-        const H5I_type_t type = H5Iget_type(o);
-        H5Oclose(o);
-        if (type == H5I_GROUP) collect_datasets(loc, path, out);
-        else if (type == H5I_DATASET) out.push_back(path);
-    }
+herr_t collect_dataset(hid_t, const char* name, const H5O_info_t* info, void* data) {
+    if (info->type == H5O_TYPE_DATASET) static_cast<std::vector<std::string>*>(data)->push_back(std::string("/") + name);
+    return 0;
 }
 }  // namespace
 
 std::vector<std::string> list_datasets(hid_t loc) {
+    // One recursive visit (H5Ovisit2 with the basic object info: the type) rather than a group
+    // open per level: the final phase describes every dataset of the file.
     std::vector<std::string> out;
-    collect_datasets(loc, "", out);
+    check(H5Ovisit2(loc, H5_INDEX_NAME, H5_ITER_INC, collect_dataset, &out, H5O_INFO_BASIC), "visiting the objects of", loc);
     return out;
 }
 
