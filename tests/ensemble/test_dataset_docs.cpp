@@ -38,7 +38,9 @@ TEST_CASE("The datasets this round adds are in the table already", "[ensemble][d
         CHECK(dataset_doc(std::string("/samples/") + n));
     }
     for (const char* p : {"/summary/orbit_timeline/window_edges", "/summary/orbit_timeline/probability",
-                          "/summary/orbit_timeline/probability_ci", "/summary/orbit/settled_counts",
+                          "/summary/orbit_timeline/probability_ci", "/summary/orbit_timeline/counts",
+                          "/summary/orbit_timeline/n", "/summary/orbit/settled_counts",
+                          "/summary/survival/rest/band_simultaneous", "/summary/survival/rest/n",
                           "/summary/survival/contact_lost/tau", "/summary/survival/rest/probability",
                           "/summary/survival/first_stick/probability_ci", "/summary/survival/runaway/probability"}) {
         INFO(p);
