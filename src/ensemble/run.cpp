@@ -227,9 +227,22 @@ private:
     double slow_seconds_ = 0;
 };
 
-bool same_layout(const Layout& a, const Layout& b) {
-    return a.n == b.n && a.inputs == b.inputs && a.scalars == b.scalars && a.series == b.series &&
-           a.series_tau == b.series_tau && a.events == b.events;
+/// What differs between the file's layout `f` and this run's `r` ("" when nothing), for the
+/// --resume message: with the same scene, a file made by another version may have other columns.
+std::string layout_difference(const Layout& f, const Layout& r) {
+    auto list = [](const std::vector<std::string>& v) {
+        std::string s;
+        for (const auto& x : v) s += (s.empty() ? "" : ", ") + x;
+        return "[" + s + "]";
+    };
+    if (f.n != r.n) return fmt::format("{} rows in the file, {} here", f.n, r.n);
+    if (f.inputs != r.inputs) return "inputs " + list(f.inputs) + " in the file, " + list(r.inputs) + " here";
+    if (f.scalars != r.scalars)
+        return "scalar columns " + list(f.scalars) + " in the file, " + list(r.scalars) +
+               " in this version of tribomc: finish the file with the version that made it";
+    if (f.series != r.series || f.series_tau != r.series_tau) return "other series or output times";
+    if (f.events != r.events) return f.events ? "the file stores events, this run does not" : "this run stores events, the file does not";
+    return "";
 }
 
 void print_progress(std::int64_t done, std::int64_t total, std::int64_t failed, double elapsed) {
@@ -613,9 +626,9 @@ RunReport run_ensemble(MPI_Comm comm, const RunOptions& o) {
                     const Layout FL = read_layout(f);
                     // Nothing to retype: without --events-cap a resumed run stores events as the file does.
                     if (L.events && FL.events && !o.events_cap_given) L.events_cap = FL.events_cap;
-                    if (!same_layout(FL, L))
+                    if (const std::string why = layout_difference(FL, L); !why.empty())
                         throw ConfigError("--resume", rep.out, "a file with this scene's inputs and outputs",
-                                          "different datasets");
+                                          "different datasets: " + why);
                     if (L.events && FL.events_cap != L.events_cap)
                         throw ConfigError("--events-cap", std::to_string(L.events_cap),
                                           "the cap the file was started with, " + std::to_string(FL.events_cap),
