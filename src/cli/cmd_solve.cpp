@@ -97,6 +97,13 @@ std::vector<double> parse_times(const std::string& s) {
     return t;
 }
 
+// The motion type per timeline window (docs/classes.md §5), as class names.
+std::vector<std::string> timeline_names(const solver::Orbit& o) {
+    std::vector<std::string> n;
+    for (solver::OrbitClass c : o.timeline) n.emplace_back(solver::to_string(c));
+    return n;
+}
+
 // `phys`: the trajectory's physical values (a scene with [physical]: its nominal ones, or a
 // replayed sample's own), else nullptr. Adds `physical`, `scales`, `units` as `check --json` has
 // them (null without [physical]) and `scalars_physical` ({name: {value, unit}}: each scalar times
@@ -121,9 +128,11 @@ void write_result_json(io::JsonWriter& w, const solver::Problem& pr, const solve
     }
     w.end_array();
     w.key("orbit").begin_object();
-    w.field("class", solver::to_string(r.orbit.cls));
+    w.field("class", solver::to_string(r.orbit.cls)).field("settled", r.orbit.settled);
     if (std::isfinite(r.orbit.period)) w.field("period", r.orbit.period);
-    w.field("pattern", r.orbit.pattern).end_object();
+    if (std::isfinite(r.orbit.cycle_drift)) w.field("cycle_drift", r.orbit.cycle_drift);
+    w.field("pattern", r.orbit.pattern).field("timeline", timeline_names(r.orbit));
+    w.end_object();
     w.key("series").begin_object();
     w.field("tau", r.series.tau);
     for (const char* n : {"phi", "v", "p", "theta", "wear"}) {
@@ -174,9 +183,14 @@ void print_human(const solver::Problem& pr, const solver::SampleResult& r, const
                 m.h_U.describe().c_str());
     std::printf("effects: %s\n", pr.effects.describe().c_str());
     std::printf("status: %s%s%s\n", r.ok() ? "ok" : "failed", r.reason.empty() ? "" : " — ", r.reason.c_str());
-    std::printf("orbit: %s", solver::to_string(r.orbit.cls));
+    std::printf("orbit: %s, %s", solver::to_string(r.orbit.cls), r.orbit.settled ? "settled" : "not settled");
     if (std::isfinite(r.orbit.period)) std::printf(", period %.10g", r.orbit.period);
+    if (std::isfinite(r.orbit.cycle_drift)) std::printf(", cycle drift %.3g per cycle", r.orbit.cycle_drift);
     std::printf(", pattern \"%s\"\n", r.orbit.pattern.c_str());
+    std::string tl;
+    for (const auto& n : timeline_names(r.orbit)) tl += (tl.empty() ? "" : " ") + n;
+    std::printf("timeline (%zu windows of %g): %s\n", r.orbit.timeline.size(),
+                r.orbit.timeline.empty() ? 0.0 : pr.solver.horizon / static_cast<double>(r.orbit.timeline.size()), tl.c_str());
     const bool cut = r.events.size() > 2 * show;
     std::printf("events (%zu%s):\n  %-22s %-16s %4s %20s %20s\n", r.events.size(),
                 cut ? (", the first and last " + std::to_string(show) + "; --events all prints every one").c_str() : "",
@@ -233,6 +247,8 @@ void write_h5(const std::string& path, const io::Scene& sc, const solver::Sample
     attr_s(f, "reason", r.reason);
     attr_s(f, "orbit", solver::to_string(r.orbit.cls));
     attr_s(f, "pattern", r.orbit.pattern);
+    attr_d(f, "settled", r.orbit.settled ? 1.0 : 0.0);
+    attr_d(f, "cycle_drift", r.orbit.cycle_drift);
     const hid_t gs = H5Gcreate2(f, "series", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
     vec(gs, "tau", r.series.tau);
     for (const char* n : {"phi", "v", "p", "theta", "wear"}) {

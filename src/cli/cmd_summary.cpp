@@ -25,6 +25,7 @@
 #include "tribomc/model/errors.hpp"
 #include "tribomc/model/physical.hpp"
 #include "tribomc/uq/stats.hpp"
+#include "tribomc/uq/survival.hpp"
 #include "tribomc/io/scene.hpp"
 
 namespace {
@@ -59,6 +60,21 @@ struct Summary {
     std::vector<std::string> classes;
     std::vector<std::int64_t> counts;
     std::vector<double> prob, prob_ci;
+    std::vector<std::int64_t> settled_counts;  // /summary/orbit/settled_counts (empty in older files)
+    // /summary/orbit_timeline: the motion type per window (K × classes, row-major).
+    struct Timeline {
+        std::vector<double> edges, prob, ci;  // K + 1; K × C; K × C × 2
+        std::int64_t n = 0;
+        bool empty() const { return edges.size() < 2; }
+    } timeline;
+    // /summary/survival/<event>: P(not reached by tau) with its pointwise and simultaneous bands.
+    struct Survival {
+        std::string event;
+        std::vector<double> tau, prob, ci, band;  // T; T; T × 2; T × 2
+        std::int64_t n = 0;
+    };
+    std::vector<Survival> survival;
+    std::string survival_unit;  // "s" when --units physical converted the times
     struct Sens {
         std::string output;
         std::vector<std::string> names;
@@ -111,6 +127,31 @@ double read_one(hid_t f, const std::string& p) {
     if (!io::exists(f, p)) return NAN;
     auto v = io::read_doubles(f, p);
     return v.empty() ? NAN : v[0];
+}
+
+// The motion statistics (docs/classes.md §7); a file written before them has none of these.
+void load_motion(hid_t f, Summary& s) {
+    if (io::exists(f, "summary/orbit/settled_counts")) s.settled_counts = io::read_int64s(f, "summary/orbit/settled_counts");
+    if (io::exists(f, "summary/orbit_timeline/probability")) {
+        const std::string b = "summary/orbit_timeline/";
+        s.timeline.edges = io::read_doubles(f, b + "window_edges");
+        s.timeline.prob = io::read_doubles(f, b + "probability");
+        s.timeline.ci = io::read_doubles(f, b + "probability_ci");
+        if (io::exists(f, b + "n")) s.timeline.n = io::read_int64s(f, b + "n").at(0);
+    }
+    if (!io::exists(f, "summary/survival")) return;
+    for (const auto& ev : io::list_group(f, "summary/survival")) {
+        const std::string b = "summary/survival/" + ev + "/";
+        if (!io::exists(f, b + "probability")) continue;
+        Summary::Survival v;
+        v.event = ev;
+        v.tau = io::read_doubles(f, b + "tau");
+        v.prob = io::read_doubles(f, b + "probability");
+        v.ci = io::read_doubles(f, b + "probability_ci");
+        if (io::exists(f, b + "band_simultaneous")) v.band = io::read_doubles(f, b + "band_simultaneous");
+        if (io::exists(f, b + "n")) v.n = io::read_int64s(f, b + "n").at(0);
+        s.survival.push_back(std::move(v));
+    }
 }
 
 Summary load(const std::string& path) {
@@ -201,6 +242,7 @@ Summary load(const std::string& path) {
         s.prob = io::read_doubles(f, "summary/orbit/probability");
         s.prob_ci = io::read_doubles(f, "summary/orbit/probability_ci");
     }
+    load_motion(f, s);
     if (io::exists(f, "sensitivity")) {
         for (const auto& out : io::list_group(f, "sensitivity")) {
             const std::string b = "sensitivity/" + out + "/";
@@ -257,6 +299,46 @@ Summary load(const std::string& path) {
 // (written before they existed), recomputed from /inputs with the scene's own eq. 15 map
 // (io::sample_scales_h5). Only a scene that no longer parses falls back to the nominal scales,
 // exact when no scale-defining input is uncertain; the output says which was done.
+double level_or_default(const std::optional<io::Scene>& scene) { return scene ? scene->sensitivity.level : 0.95; }
+
+struct PerSample {
+    const io::Scene& scene;
+    const std::vector<char>& counts;  // the rows /summary counts
+};
+
+// --units physical for the survival curves: times in s. With per-sample scales each sample's
+// first-passage time is converted with its own t* (t = τ·t*ᵢ) and the curve is computed again
+// at t = τ·t* (nominal t*) of the stored points, with the same estimators (uq/survival.hpp);
+// otherwise the stored curve's points are multiplied by the nominal t*.
+void survival_in_seconds(Summary& s, hid_t f, const PerSample* ps, double level) {
+    const double ts = s.scales->t_star;
+    for (auto& v : s.survival) {
+        for (double& t : v.tau) t *= ts;
+        const std::string column = "samples/tau_" + v.event;
+        if (!ps || !io::exists(f, column)) continue;
+        std::vector<double> times, buf(1 << 14);
+        Handle ds = io::open_dataset(f, column);
+        for (std::int64_t r = 0; r < s.n_samples; r += static_cast<std::int64_t>(buf.size())) {
+            const std::int64_t n = std::min(static_cast<std::int64_t>(buf.size()), s.n_samples - r);
+            io::read_rows(ds, H5T_NATIVE_DOUBLE, r, n, buf.data());
+            const std::vector<model::Scales> sc = io::sample_scales_h5(f, ps->scene, r, n);
+            for (std::int64_t j = 0; j < n; ++j)
+                if (ps->counts[static_cast<std::size_t>(r + j)])
+                    times.push_back(buf[static_cast<std::size_t>(j)] * sc[static_cast<std::size_t>(j)].t_star);
+        }
+        const uq::SurvivalCurve c = uq::survival_curve(times, v.tau, level);
+        v.prob = c.probability;
+        v.n = c.n;
+        v.ci.clear();
+        v.band.clear();
+        for (std::size_t k = 0; k < c.t.size(); ++k) {
+            v.ci.insert(v.ci.end(), {c.pointwise[k].lo, c.pointwise[k].hi});
+            v.band.insert(v.band.end(), {c.band[k].lo, c.band[k].hi});
+        }
+    }
+    if (!s.survival.empty()) s.survival_unit = "s";
+}
+
 void to_physical_units(Summary& s) {
     std::optional<io::Scene> scene;
     try {
@@ -283,6 +365,7 @@ void to_physical_units(Summary& s) {
     s.scales_source = !s.per_sample ? "nominal" : io::has_sample_scales_h5(f) ? "columns" : "recomputed";
     s.physical_units = true;
     if (!s.per_sample) {
+        survival_in_seconds(s, f, nullptr, level_or_default(scene));
         for (auto& x : s.scalars) {
             const model::UnitScale u = model::result_unit(x.name, *s.scales);
             if (!u.known) continue;
@@ -355,6 +438,8 @@ void to_physical_units(Summary& s) {
         if (sorted.empty()) x.quantiles.assign(x.levels.size(), NAN);
         else if (!x.levels.empty()) x.quantiles = uq::quantiles_sorted(sorted, x.levels);
     }
+    const PerSample rows{*scene, counts};
+    survival_in_seconds(s, f, &rows, level);
 }
 
 // The command that finishes an incomplete file: its own scene (`run FILE.h5 --resume`), as many
@@ -384,6 +469,93 @@ double quantile_at(const ScalarSummary& x, double level) {
     for (std::size_t k = 0; k < x.levels.size() && k < x.quantiles.size(); ++k)
         if (std::fabs(x.levels[k] - level) < 1e-12) return x.quantiles[k];
     return NAN;
+}
+
+// A class with a settledness: the pattern classes that have a symbol period (docs/classes.md §3).
+bool has_settledness(const std::string& c) {
+    return c.rfind("P1_", 0) == 0 || c.rfind("P2_", 0) == 0 || c.rfind("P0_", 0) == 0 || c == "periodic_other";
+}
+
+// The motion type of the classification window; settled and unsettled counts where the file has them.
+void print_class_table(const Summary& s) {
+    const bool st = s.settled_counts.size() == s.classes.size();
+    fmt::print("{:<16} {:>8}{} {:>12} {:>27}\n", "motion type", "count",
+               st ? fmt::format(" {:>8} {:>9}", "settled", "unsettled") : "", "probability", "95% CI (Wilson)");
+    for (std::size_t k = 0; k < s.classes.size() && k < s.counts.size(); ++k) {
+        const double lo = 2 * k + 1 < s.prob_ci.size() ? s.prob_ci[2 * k] : NAN;
+        const double hi = 2 * k + 1 < s.prob_ci.size() ? s.prob_ci[2 * k + 1] : NAN;
+        std::string settled;
+        if (st && has_settledness(s.classes[k]))
+            settled = fmt::format(" {:>8} {:>9}", s.settled_counts[k], s.counts[k] - s.settled_counts[k]);
+        else if (st)
+            settled = fmt::format(" {:>8} {:>9}", "-", "-");
+        fmt::print("{:<16} {:>8}{} {:>12} {:>27}\n", s.classes[k], s.counts[k], settled,
+                   num(k < s.prob.size() ? s.prob[k] : NAN), "[" + num(lo) + ", " + num(hi) + "]");
+    }
+    if (st)
+        fmt::print("(settled: event times and values repeat to classify.rtol over the window; '-': a class without a "
+                   "period)\n");
+    fmt::print("\n");
+}
+
+// The motion type over time: one row per window, one column per class that occurs in any window.
+void print_timeline_table(const Summary& s) {
+    const auto& t = s.timeline;
+    const std::size_t C = s.classes.size(), K = t.empty() ? 0 : t.edges.size() - 1;
+    if (K == 0 || t.prob.size() != K * C) return;
+    std::vector<std::size_t> cols;
+    for (std::size_t c = 0; c < C; ++c)
+        for (std::size_t w = 0; w < K; ++w)
+            if (t.prob[w * C + c] > 0) {
+                cols.push_back(c);
+                break;
+            }
+    const bool sec = s.physical_units && s.scales;
+    fmt::print("motion type over time ({} windows; probability per window over {} samples{})\n", K, t.n,
+               sec ? "; windows in tau, t = tau * t_star at the nominal t_star" : "");
+    std::string head = fmt::format("{:<18}", sec ? "window t [s]" : "window tau");
+    for (std::size_t c : cols) head += fmt::format(" {:>14}", s.classes[c]);
+    fmt::print("{}\n", head);
+    double widest = 0;
+    for (std::size_t w = 0; w < K; ++w) {
+        const double f = sec ? s.scales->t_star : 1.0;
+        std::string line = fmt::format("{:<18}", "[" + num4(t.edges[w] * f) + ", " + num4(t.edges[w + 1] * f) + "]");
+        for (std::size_t c : cols) {
+            line += fmt::format(" {:>14}", num4(t.prob[w * C + c]));
+            if (2 * (w * C + c) + 1 < t.ci.size())
+                widest = std::max(widest, 0.5 * (t.ci[2 * (w * C + c) + 1] - t.ci[2 * (w * C + c)]));
+        }
+        fmt::print("{}\n", line);
+    }
+    fmt::print("(95% Wilson intervals per cell in --json and /summary/orbit_timeline/probability_ci; the widest half-width "
+               "is {})\n\n",
+               num4(widest));
+}
+
+// Survival at a quarter, half, three quarters and the whole of the horizon (the nearest stored points).
+void print_survival_table(const Summary& s) {
+    if (s.survival.empty()) return;
+    const std::string u = s.survival_unit.empty() ? "tau" : "t [" + s.survival_unit + "]";
+    fmt::print("survival: P(not reached by {}) over the ok samples; 95% Wilson interval at each time (pointwise) and the\n"
+               "DKW band that holds for the whole curve at once (simultaneous)\n",
+               u == "tau" ? "tau" : "t");
+    fmt::print("{:<14} {:>10} {:>8} {:>10} {:>26} {:>26}\n", "event", u, "n", "P", "95% CI (pointwise)",
+               "95% band (simultaneous)");
+    for (const auto& v : s.survival) {
+        if (v.tau.empty()) continue;
+        for (double q : {0.25, 0.5, 0.75, 1.0}) {
+            const double at = v.tau.front() + q * (v.tau.back() - v.tau.front());
+            std::size_t k = 0;
+            for (std::size_t i = 1; i < v.tau.size(); ++i)
+                if (std::fabs(v.tau[i] - at) < std::fabs(v.tau[k] - at)) k = i;
+            auto iv = [&](const std::vector<double>& x) {
+                return 2 * k + 1 < x.size() ? "[" + num(x[2 * k]) + ", " + num(x[2 * k + 1]) + "]" : std::string("-");
+            };
+            fmt::print("{:<14} {:>10} {:>8} {:>10} {:>26} {:>26}\n", v.event, num(v.tau[k]), v.n,
+                       num(k < v.prob.size() ? v.prob[k] : NAN), iv(v.ci), iv(v.band));
+        }
+    }
+    fmt::print("\n");
 }
 
 void print_tables(const Summary& s) {
@@ -430,15 +602,9 @@ void print_tables(const Summary& s) {
         fmt::print("\n");
     }
     if (!s.classes.empty()) {
-        fmt::print("{:<16} {:>8} {:>12} {:>27}\n", "orbit class", "count", "probability", "95% CI (Wilson)");
-        for (std::size_t k = 0; k < s.classes.size(); ++k) {
-            if (k >= s.counts.size()) break;
-            const double lo = 2 * k + 1 < s.prob_ci.size() ? s.prob_ci[2 * k] : NAN;
-            const double hi = 2 * k + 1 < s.prob_ci.size() ? s.prob_ci[2 * k + 1] : NAN;
-            fmt::print("{:<16} {:>8} {:>12} {:>27}\n", s.classes[k], s.counts[k], num(k < s.prob.size() ? s.prob[k] : NAN),
-                       "[" + num(lo) + ", " + num(hi) + "]");
-        }
-        fmt::print("\n");
+        print_class_table(s);
+        print_timeline_table(s);
+        print_survival_table(s);
     }
     if (!s.exceed.empty()) {
         fmt::print("{:<28} {:>8} {:>8} {:>12} {:>27}\n", "exceedance (outputs.exceed)", "exceed", "of n", "probability",
@@ -546,6 +712,46 @@ void print_tables(const Summary& s) {
     }
 }
 
+// Pairs [lo, hi] of a flat array, as an array of arrays, `per` pairs per row (per = 0: one level).
+void pairs_json(io::JsonWriter& w, const std::vector<double>& x, std::size_t per = 0) {
+    w.begin_array();
+    for (std::size_t r = 0; per > 0 && r * per * 2 < x.size(); ++r) {
+        w.begin_array();
+        for (std::size_t k = r * per * 2; k + 1 < std::min(x.size(), (r + 1) * per * 2); k += 2)
+            w.begin_array().value(x[k]).value(x[k + 1]).end_array();
+        w.end_array();
+    }
+    for (std::size_t k = 0; per == 0 && k + 1 < x.size(); k += 2) w.begin_array().value(x[k]).value(x[k + 1]).end_array();
+    w.end_array();
+}
+
+// "orbit_timeline" (K rows of the classes' probabilities) and "survival" ({event: curve}).
+void write_motion_json(io::JsonWriter& w, const Summary& s) {
+    const std::size_t C = s.classes.size();
+    if (!s.timeline.empty() && C > 0) {
+        const std::size_t K = s.timeline.edges.size() - 1;
+        w.key("orbit_timeline").begin_object().field("window_edges", s.timeline.edges).field("classes", s.classes);
+        w.field("n", s.timeline.n).key("probability").begin_array();
+        for (std::size_t r = 0; r < K && (r + 1) * C <= s.timeline.prob.size(); ++r)
+            w.value(std::vector<double>(s.timeline.prob.begin() + static_cast<long>(r * C),
+                                        s.timeline.prob.begin() + static_cast<long>((r + 1) * C)));
+        w.end_array().key("probability_ci");
+        pairs_json(w, s.timeline.ci, C);
+        w.end_object();
+    }
+    if (s.survival.empty()) return;
+    w.key("survival").begin_object();
+    for (const auto& v : s.survival) {
+        w.key(v.event).begin_object().field("n", v.n).field("unit", s.survival_unit.empty() ? "1" : s.survival_unit);
+        w.field(s.survival_unit.empty() ? "tau" : "t", v.tau).field("probability", v.prob).key("probability_ci");
+        pairs_json(w, v.ci);
+        w.key("band_simultaneous");
+        pairs_json(w, v.band);
+        w.end_object();
+    }
+    w.end_object();
+}
+
 void print_json(const Summary& s) {
     io::JsonWriter w(2);
     w.begin_object();
@@ -581,7 +787,10 @@ void print_json(const Summary& s) {
         w.key("probability_ci").begin_array();
         for (std::size_t k = 0; k + 1 < s.prob_ci.size(); k += 2)
             w.begin_array().value(s.prob_ci[k]).value(s.prob_ci[k + 1]).end_array();
-        w.end_array().end_object();
+        w.end_array();
+        if (!s.settled_counts.empty()) w.field("settled_counts", s.settled_counts);
+        w.end_object();
+        write_motion_json(w, s);
     }
     if (!s.exceed.empty()) {
         w.key("exceed").begin_array();

@@ -5,6 +5,7 @@
 #include <cstring>
 #include <stdexcept>
 
+#include "tribomc/ensemble/motion_summary.hpp"
 #include "tribomc/ensemble/sampler.hpp"
 #include "tribomc/ensemble/sensitivity_pass.hpp"
 #include "tribomc/ensemble/target.hpp"
@@ -144,6 +145,19 @@ std::vector<SummaryEntry> postpass(hid_t f, const Layout& L, const std::vector<i
         out.push_back(SummaryEntry::doubles(base + "std", sd));
         out.push_back(SummaryEntry::doubles(base + "quantile_levels", levels));
         out.push_back(SummaryEntry::doubles(base + "quantiles", q, {levels.size(), static_cast<hsize_t>(T)}));
+    }
+
+    // The motion statistics (motion_summary.hpp): one item, with scalar column 0.
+    const bool first = std::find(scalars.begin(), scalars.end(), 0) != scalars.end();
+    if (first && L.timeline > 0 && io::has_attr(f, "scene")) {
+        const io::Scene scene = io::parse_scene(io::read_attr_string(f, "scene"), "the result file's scene attribute");
+        MotionSummaryOptions mo;
+        mo.horizon = scene.problem.solver.horizon;
+        mo.survival_tau = survival_grid(scene.problem.outputs.grid(), mo.horizon);
+        mo.level = o.level;
+        mo.counts = o.counts;
+        auto e = motion_summary(f, L, mo);
+        out.insert(out.end(), std::make_move_iterator(e.begin()), std::make_move_iterator(e.end()));
     }
 
     // Sensitivity, regime map, bifurcation: the items go with the scalar columns.

@@ -76,6 +76,14 @@ void create_result_file(const std::string& path, const Layout& L, const FileMeta
         const auto failed = static_cast<std::int8_t>(solver::OrbitClass::failed);
         Handle o = io::create_dataset(f, "samples/orbit", et, {N}, &failed);
         for (const auto& c : L.scalars) io::create_dataset(f, "samples/" + c, H5T_IEEE_F64LE, {N}, &kNaN);
+        if (L.timeline > 0) {  // the motion datasets (docs/classes.md §6)
+            const std::int8_t no = 0;
+            io::create_dataset(f, "samples/settled", H5T_STD_I8LE, {N}, &no);
+            Handle pt = io::fixed_string_type(kPatternLength);
+            const std::vector<char> none(kPatternLength, '\0');
+            io::create_dataset(f, "samples/pattern", pt, {N}, none.data());
+            io::create_dataset(f, "samples/orbit_timeline", et, {N, static_cast<hsize_t>(L.timeline)}, &failed);
+        }
         io::create_dataset(f, "timing/sample_seconds", H5T_IEEE_F64LE, {N}, &kNaN);
         Handle rt = io::fixed_string_type(kReasonLength);
         const std::vector<char> empty(kReasonLength, '\0');
@@ -117,6 +125,10 @@ Layout read_layout(hid_t f) {
         L.series_tau = io::read_doubles(f, "series/tau");
         L.series = io::read_strings(f, "run/series");
     }
+    if (io::exists(f, "samples/orbit_timeline")) {
+        Handle t = io::open_dataset(f, "samples/orbit_timeline");
+        L.timeline = static_cast<std::int64_t>(io::dims(t).at(1));
+    }
     if (io::exists(f, "events")) {
         Handle g = io::open_group(f, "events");
         if (io::has_attr(g, "cap")) {
@@ -135,6 +147,10 @@ void RowBlock::reset(const Layout& L, std::int64_t b, std::int64_t cap) {
     scalars.assign(L.scalars.size(), std::vector<double>(c, kNaN));
     status.assign(c, -1);
     orbit.assign(c, static_cast<std::int8_t>(solver::OrbitClass::failed));
+    const auto K = static_cast<std::size_t>(L.timeline);
+    settled.assign(K > 0 ? c : 0, 0);
+    pattern.assign(K > 0 ? c * kPatternLength : 0, '\0');
+    timeline.assign(c * K, static_cast<std::int8_t>(solver::OrbitClass::failed));
     reason.assign(c * kReasonLength, '\0');
     seconds.assign(c, kNaN);
     series.assign(L.series.size(), std::vector<double>(c * static_cast<std::size_t>(L.T()), kNaN));
@@ -148,6 +164,12 @@ void RowBlock::set_reason(std::int64_t j, const std::string& r) {
     char* dst = reason.data() + static_cast<std::size_t>(j) * kReasonLength;
     std::memset(dst, 0, kReasonLength);
     std::memcpy(dst, r.data(), n);
+}
+
+void RowBlock::set_pattern(std::int64_t j, const std::string& p) {
+    char* dst = pattern.data() + static_cast<std::size_t>(j) * kPatternLength;
+    std::memset(dst, 0, kPatternLength);
+    std::memcpy(dst, p.data(), std::min(p.size(), kPatternLength));  // ASCII symbols: any cut is clean
 }
 
 ParallelFile::ParallelFile(MPI_Comm comm, const std::string& path) {
@@ -165,8 +187,14 @@ ParallelFile::ParallelFile(MPI_Comm comm, const std::string& path) {
     seconds_ = io::open_dataset(file_, "timing/sample_seconds");
     for (const auto& c : layout_.scalars) scalars_.push_back(io::open_dataset(file_, "samples/" + c));
     for (const auto& s : layout_.series) series_.push_back(io::open_dataset(file_, "series/" + s));
+    if (layout_.timeline > 0) {
+        settled_ = io::open_dataset(file_, "samples/settled");
+        pattern_ = io::open_dataset(file_, "samples/pattern");
+        timeline_ = io::open_dataset(file_, "samples/orbit_timeline");
+    }
     reason_type_ = io::fixed_string_type(kReasonLength);
     orbit_type_ = orbit_enum_type();
+    pattern_type_ = io::fixed_string_type(kPatternLength);
 }
 
 ParallelFile::~ParallelFile() {
@@ -185,6 +213,9 @@ void ParallelFile::close() {
     inputs_.close();
     status_.close();
     orbit_.close();
+    settled_.close();
+    pattern_.close();
+    timeline_.close();
     reason_.close();
     seconds_.close();
     file_.close();
@@ -199,6 +230,11 @@ void ParallelFile::write(const RowBlock& b) {
     for (std::size_t s = 0; s < series_.size(); ++s)
         io::write_rows(series_[s], H5T_NATIVE_DOUBLE, b.begin, b.count, b.series[s].data(), dxpl_);
     io::write_rows(orbit_, orbit_type_, b.begin, b.count, b.orbit.data(), dxpl_);
+    if (layout_.timeline > 0) {
+        io::write_rows(settled_, H5T_NATIVE_INT8, b.begin, b.count, b.settled.data(), dxpl_);
+        io::write_rows(pattern_, pattern_type_, b.begin, b.count, b.pattern.data(), dxpl_);
+        io::write_rows(timeline_, orbit_type_, b.begin, b.count, b.timeline.data(), dxpl_);
+    }
     io::write_rows(reason_, reason_type_, b.begin, b.count, b.reason.data(), dxpl_);
     io::write_rows(seconds_, H5T_NATIVE_DOUBLE, b.begin, b.count, b.seconds.data(), dxpl_);
     // Last: a row counts as done only once everything else of it is on disk.

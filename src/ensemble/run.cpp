@@ -179,8 +179,8 @@ public:
             b.status[jj] = std::isfinite(y) ? 0 : 1;
             failed = !std::isfinite(y);
             if (failed) b.set_reason(j, "non_finite_output");
-            // A test model has no motion: `drifting` (no periodic class), never counted as failed.
-            b.orbit[jj] = static_cast<std::int8_t>(failed ? solver::OrbitClass::failed : solver::OrbitClass::drifting);
+            // A test model has no motion: `none`, never counted as failed.
+            b.orbit[jj] = static_cast<std::int8_t>(failed ? solver::OrbitClass::failed : solver::OrbitClass::none);
         } else {
             solver::Problem p = base_;
             // Physical inputs (issue 7) are mapped through eq. 15 per sample; a row outside the
@@ -201,6 +201,7 @@ public:
             failed = !r.ok();
             b.status[jj] = failed ? 1 : 0;
             b.orbit[jj] = static_cast<std::int8_t>(failed ? solver::OrbitClass::failed : r.orbit.cls);
+            store_motion(r.orbit, failed, b, j);
             if (failed) b.set_reason(j, r.reason.empty() ? std::string("failed") : r.reason);
             if (std::isnan(r.scalars.cost))  // deterministic work: steps + events (DESIGN.md)
                 r.scalars.cost = static_cast<double>(r.work.steps + r.work.events);
@@ -217,6 +218,18 @@ public:
     }
 
 private:
+    // Settledness, pattern and timeline of row j (docs/classes.md §6). A sample that failed outside
+    // the solver (or without a timeline) is `failed` in every window.
+    static void store_motion(const solver::Orbit& o, bool failed, RowBlock& b, std::int64_t j) {
+        const std::size_t jj = static_cast<std::size_t>(j), K = b.timeline.size() / b.orbit.size();
+        if (K == 0) return;
+        b.settled[jj] = o.settled && !failed ? 1 : 0;
+        b.set_pattern(j, o.pattern);
+        for (std::size_t w = 0; w < K; ++w)
+            b.timeline[jj * K + w] = static_cast<std::int8_t>(
+                o.timeline.size() == K ? o.timeline[w] : solver::OrbitClass::failed);
+    }
+
     solver::Problem base_;
     std::vector<std::string> inputs_, outputs_, series_;
     std::vector<double> grid_;
@@ -242,6 +255,9 @@ std::string layout_difference(const Layout& f, const Layout& r) {
                " in this version of tribomc: finish the file with the version that made it";
     if (f.series != r.series || f.series_tau != r.series_tau) return "other series or output times";
     if (f.events != r.events) return f.events ? "the file stores events, this run does not" : "this run stores events, the file does not";
+    if (f.timeline != r.timeline)
+        return fmt::format("{} timeline windows in the file, {} here (classify.timeline; 0: no motion datasets)", f.timeline,
+                           r.timeline);
     return "";
 }
 
@@ -562,6 +578,7 @@ RunReport run_ensemble(MPI_Comm comm, const RunOptions& o) {
     L.events = scene.problem.outputs.events;
     // A result file as the scene: its own event cap unless --events-cap says otherwise.
     L.events_cap = o.events_cap_given || src.events_cap < 0 ? o.events_cap : src.events_cap;
+    if (!test_model) L.timeline = scene.problem.classify.timeline;
     FileMeta meta;
     meta.scene = scene.text;
     meta.seed = static_cast<std::int64_t>(scene.design.seed);
@@ -761,7 +778,8 @@ RunReport run_ensemble(MPI_Comm comm, const RunOptions& o) {
         // Rows are buffered per chunk (at most `cap` rows, bounded in bytes) and written when the
         // buffer is full or the chunk ends: a handful of independent writes per chunk.
         const std::int64_t row_bytes = 8 * (L.d() + nS + 1 + L.T() * static_cast<std::int64_t>(L.series.size())) +
-                                       2 + static_cast<std::int64_t>(kReasonLength);
+                                       2 + static_cast<std::int64_t>(kReasonLength) +
+                                       (L.timeline > 0 ? 1 + static_cast<std::int64_t>(kPatternLength) + L.timeline : 0);
         const std::int64_t cap = std::clamp<std::int64_t>((8 << 20) / row_bytes, 1, std::max<std::int64_t>(1, o.chunks.max_chunk));
         RowBlock block;
         std::vector<double> x(static_cast<std::size_t>(std::max<std::int64_t>(L.d(), 1)));

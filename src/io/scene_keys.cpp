@@ -398,7 +398,10 @@ const std::vector<Key<ClassifyOptions>>& classify_keys() {
                     "settling window at the end of the horizon, in tau (0: 30 % of the horizon)",
                     "0 <= window <= solver.horizon"),
         real_key<C>("rtol", [](C& o) -> double& { return o.rtol; }, open(0.0, 1.0),
-                    "relative tolerance for successive periods and impact velocities to agree"),
+                    "relative tolerance for event times and values to repeat from cycle to cycle (settled = 1)"),
+        int_key<C>("timeline", [](C& o) -> int& { return o.timeline; }, 1, 1000,
+                   "windows of width horizon/timeline that tile the horizon, each classified by the same rules "
+                   "(the motion type over time, /samples/orbit_timeline)"),
     };
     return keys;
 }

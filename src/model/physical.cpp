@@ -399,11 +399,12 @@ UnitScale result_unit(const std::string& n, const Scales& s) {
     if (n == "p_max" || n == "p_mean" || n == "p_final" || n == "p") return u(s.P_star, "Pa");
     if (n == "theta_max" || n == "theta_final" || n == "theta") return u(s.T_star, "K");
     if (n == "wear_final" || n == "wear") return u(s.U0, "m");
-    if (n == "period" || n == "tau" || n == "time") return u(s.t_star, "s");
+    if (n == "period" || n == "tau" || n == "time" || n.rfind("tau_", 0) == 0) return u(s.t_star, "s");  // tau_contact_lost, ...
     if (n == "v_impact_max" || n == "v") return u(s.Delta_phi / s.t_star, "rad/s");
     if (n == "phi") return u(s.Delta_phi, "rad");
     if (n == "impact_energy") return u(s.E_star, "J/m");
-    if (n == "impacts" || n == "stick_fraction" || n == "rest_fraction" || n == "cost") return u(1.0, "1");
+    if (n == "impacts" || n == "stick_fraction" || n == "rest_fraction" || n == "cost" || n == "cycle_drift")
+        return u(1.0, "1");
     return UnitScale{1.0, "", false};
 }
 

@@ -21,8 +21,8 @@ const char* to_string(EventKind k) {
 }
 
 static const char* const kClassNames[kOrbitClassCount] = {
-    "P1_slip", "P1_stick", "P2_slip", "P2_stick", "P0_slip", "P0_stick",
-    "periodic_other", "rest_at_stop", "drifting", "contact_lost", "failed"};
+    "P1_slip",   "P1_stick",     "P2_slip",      "P2_stick", "P0_slip", "P0_stick", "steady_slip", "periodic_other",
+    "sparse",    "irregular",    "rest_at_stop", "contact_lost", "runaway", "failed",  "none"};
 
 const char* to_string(OrbitClass c) { return kClassNames[static_cast<int>(c)]; }
 
@@ -35,17 +35,24 @@ bool parse_orbit_class(const std::string& s, OrbitClass& out) {
     return false;
 }
 
+bool is_end_state(OrbitClass c) {
+    return c == OrbitClass::rest_at_stop || c == OrbitClass::contact_lost || c == OrbitClass::runaway ||
+           c == OrbitClass::failed || c == OrbitClass::none;
+}
+
 const std::array<const char*, kScalarCount>& scalar_names() {
     static const std::array<const char*, kScalarCount> n = {
         "p_max", "p_mean", "p_final", "theta_max", "theta_final", "wear_final", "impacts",
-        "v_impact_max", "impact_energy", "stick_fraction", "rest_fraction", "period", "cost"};
+        "v_impact_max", "impact_energy", "stick_fraction", "rest_fraction", "period", "cost", "cycle_drift",
+        "tau_contact_lost", "tau_rest", "tau_first_stick"};
     return n;
 }
 
 double get_scalar(const Scalars& s, int i) {
     const double* f[kScalarCount] = {&s.p_max, &s.p_mean, &s.p_final, &s.theta_max, &s.theta_final,
                                      &s.wear_final, &s.impacts, &s.v_impact_max, &s.impact_energy,
-                                     &s.stick_fraction, &s.rest_fraction, &s.period, &s.cost};
+                                     &s.stick_fraction, &s.rest_fraction, &s.period, &s.cost,
+                                     &s.cycle_drift, &s.tau_contact_lost, &s.tau_rest, &s.tau_first_stick};
     return (i >= 0 && i < kScalarCount) ? *f[i] : NAN;
 }
 

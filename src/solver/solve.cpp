@@ -167,6 +167,7 @@ private:
     void fail(const std::string& reason) {
         if (failed_) return;
         failed_ = true;
+        trace_.fail_tau = t_;
         R_.status = Status::Failed;
         R_.reason = reason;
     }
@@ -176,8 +177,10 @@ private:
              " iterations on [" + fmtd(l) + ", " + fmtd(r) + "]");
     }
     void count_event();
+    void note_state(EventKind k);  // state changes and first-passage times, whether events are kept or not
     void log(EventKind k, int stop = 0, double vb = NAN, double va = NAN) {
         count_event();
+        note_state(k);
         if (pr_.effects.events) R_.events.push_back({t_, k, stop, vb, va});
     }
     double slide_factor(double v) const;  // g = Ψ(v)·|ω1 − v| on the current branch (slip)
@@ -306,7 +309,7 @@ private:
     double int_p_ = 0.0, p_max_ = -kInf, theta_max_ = 0.0;
     double stick_time_ = 0.0, rest_time_ = 0.0, energy_ = 0.0, vimp_max_ = 0.0;
     long impacts_ = 0;
-    std::vector<Mark> marks_;
+    Trace trace_;  // the classifier's input: marks, state changes, failure (docs/classes.md §5)
     std::vector<double> grid_;
     std::size_t gi_ = 0;
     bool want_[5] = {false, false, false, false, false};  // phi v p theta wear
@@ -353,6 +356,28 @@ void Driver::count_event() {
     } else {
         same_t_ = 0;
         last_event_t_ = t_;
+    }
+}
+
+void Driver::note_state(EventKind k) {
+    using C = StateChange::Kind;
+    auto first = [&](double& tau) {
+        if (std::isnan(tau)) tau = t_;
+    };
+    auto& s = R_.scalars;
+    switch (k) {
+        case EventKind::ContactLost:
+            trace_.changes.push_back({t_, C::ContactOpen});
+            first(s.tau_contact_lost);
+            break;
+        case EventKind::ContactRegained: trace_.changes.push_back({t_, C::ContactClose}); break;
+        case EventKind::RestBegin:
+            trace_.changes.push_back({t_, C::RestBegin});
+            first(s.tau_rest);
+            break;
+        case EventKind::RestEnd: trace_.changes.push_back({t_, C::RestEnd}); break;
+        case EventKind::StickBegin: first(s.tau_first_stick); break;
+        default: break;
     }
 }
 
@@ -459,7 +484,7 @@ void Driver::enter_rest_or_slip_at_plus_stop() {
     const double F = -w2_ + fr_.Psi(0.0) * p;
     if (F >= 0.0) {  // pressing into the stop, or in equilibrium against it
         log(EventKind::RestBegin, +1, 0.0, 0.0);
-        marks_.push_back({t_, 'r', 1.0});
+        trace_.marks.push_back({t_, 'r', 1.0});
         return;
     }
     mode_ = Mode::Slip;
@@ -474,7 +499,7 @@ void Driver::begin_stick() {
     mode_ = Mode::Stick;
     v_ = m_.omega1;
     log(EventKind::StickBegin, 0, m_.omega1, m_.omega1);
-    marks_.push_back({t_, 's', phi_});
+    trace_.marks.push_back({t_, 's', phi_});
 }
 
 void Driver::impact(int stop) {
@@ -490,7 +515,7 @@ void Driver::impact(int stop) {
     ++impacts_;
     energy_ += 0.5 * (1.0 - m_.k * m_.k) * vminus * vminus;
     vimp_max_ = std::max(vimp_max_, std::fabs(vminus));
-    marks_.push_back({t_, stop > 0 ? '+' : '-', vminus});
+    trace_.marks.push_back({t_, stop > 0 ? '+' : '-', vminus});
     if (failed_) return;
     mode_ = Mode::Slip;
     if (stop > 0 && std::fabs(vplus) < o_.chatter_speed) {
@@ -531,7 +556,7 @@ void Driver::impact(int stop) {
             }
             if (t_acc < T_) {  // the rest begins at the accumulation time (t_ is there now)
                 log(EventKind::RestBegin, +1, u, 0.0);
-                marks_.push_back({t_, 'r', 1.0});
+                trace_.marks.push_back({t_, 'r', 1.0});
             }
             return;
         }
@@ -710,7 +735,7 @@ Hit Driver::cf_slip(double tmax) {
         ++gi_;
     }
     for (const auto& mk : marks_pending_)
-        if (mk.first < s) marks_.push_back({t_ + mk.first, 'm', mk.second});
+        if (mk.first < s) trace_.marks.push_back({t_ + mk.first, 'm', mk.second});
     marks_pending_.clear();
     double d, vv, a;
     L.eval(s, d, vv, a);
@@ -1046,7 +1071,7 @@ Hit Driver::rk_find_event(double ta, double tb, double phiref, double& te) {
         for (double zt : zv_) {
             double d;
             dn_->off(1, zt, &d);
-            if (zt < te && zt > 0.0 && d < 0.0) marks_.push_back({ta + zt, 'm', phiref + dn_->off(0, zt)});
+            if (zt < te && zt > 0.0 && d < 0.0) trace_.marks.push_back({ta + zt, 'm', phiref + dn_->off(0, zt)});
         }
     } else if (mode_ == Mode::Stick) {
         if (pr_.effects.impacts)
@@ -1560,7 +1585,7 @@ Hit Driver::col_advance(double tmax, bool events_on) {
         };
         hand_flux(h, col_.qc.data());
         double se = kInf;
-        const std::size_t nmarks = marks_.size();
+        const std::size_t nmarks = trace_.marks.size();
         if (events_on) hit = rk_find_event(t, t + h, phiref, se);
         if (failed_) {
             commit(t, y_.data());
@@ -1578,7 +1603,7 @@ Hit Driver::col_advance(double tmax, bool events_on) {
             bool redone = false;
             ++R_.work.steps;
             if (col_step(t, y_.data(), f0_.data(), Q0, se, sq, phiref, err2) && err2 <= 1.0) {
-                marks_.resize(nmarks);
+                trace_.marks.resize(nmarks);
                 hand_flux(se, col_.qc.data());
                 double se2 = kInf;
                 const Hit hit2 = rk_find_event(t, t + 1.001 * se, phiref, se2);
@@ -1594,7 +1619,7 @@ Hit Driver::col_advance(double tmax, bool events_on) {
             }
             if (!redone) {  // the original step and its event (found again, with its marks)
                 col_ = col_keep_;
-                marks_.resize(nmarks);
+                trace_.marks.resize(nmarks);
                 hand_flux(h, col_.qc.data());
                 hit = rk_find_event(t, t + h, phiref, se);
             }
@@ -1706,12 +1731,13 @@ SampleResult Driver::run() {
     s.impact_energy = energy_;
     s.stick_fraction = stick_time_ / T_;
     s.rest_fraction = rest_time_ / T_;
-    EndState end;
-    end.failed = failed_;
-    end.contact_open = open_;
-    end.resting = mode_ == Mode::Rest;
-    R_.orbit = classify(marks_, T_, pr_.classify, end);
+    trace_.end.failed = failed_;
+    trace_.end.contact_open = open_;
+    trace_.end.resting = mode_ == Mode::Rest;
+    R_.orbit = classify(trace_, T_, pr_.classify);
     s.period = R_.orbit.period;
+    s.cycle_drift = R_.orbit.cycle_drift;
+    R_.trace = std::move(trace_);
     s.cost = static_cast<double>(R_.work.steps + R_.work.events);
     R_.work.rhs_evals += rk_.evals() + (cpl_ ? cpl_->work() : 0);
     R_.work.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -1730,6 +1756,7 @@ SampleResult solve(const Problem& problem) {
         r.status = Status::Failed;
         r.reason = std::string("exception: ") + e.what();
         r.orbit.cls = OrbitClass::failed;
+        r.orbit.timeline.assign(static_cast<std::size_t>(problem.classify.timeline), OrbitClass::failed);
         return r;
     }
 }

@@ -36,7 +36,11 @@ TEST_CASE("fig3: with heat p rises above h_U and the periodic motion of figure 2
     for (std::size_t i = 2; i < dc.size(); ++i) CHECK(std::fabs(dc[i] - dc[i - 1]) < 1e-2 * dc[i]);
     for (std::size_t i = 1; i < dh.size(); ++i) CHECK(dh[i] < dh[i - 1]);
     CHECK(dh.front() / dh.back() > 1.5);
-    CHECK(rh.orbit.cls == solver::OrbitClass::drifting);
+    // The motion type stays one-impact motion (MODEL.md "Orbit classes — revised"); it has not
+    // settled, and its cycle shortens (a negative drift).
+    CHECK(rh.orbit.cls == solver::OrbitClass::P1_slip);
+    CHECK(!rh.orbit.settled);
+    CHECK(rh.orbit.cycle_drift < -1e-3);
 }
 
 TEST_CASE("fig3: wear lowers p and theta from the first impacts on", "[heat][fig3]") {

@@ -55,7 +55,8 @@ void check_invariants(const solver::SampleResult& r) {
     for (double v : r.series.v) REQUIRE(std::isfinite(v));
     for (int i = 0; i < solver::kScalarCount; ++i) {
         const std::string n = solver::scalar_names()[static_cast<std::size_t>(i)];
-        if (n == "period") continue;
+        // NaN by definition where there is no symbol period, too few cycles, or no such event
+        if (n == "period" || n == "cycle_drift" || n.rfind("tau_", 0) == 0) continue;
         REQUIRE(std::isfinite(solver::get_scalar(r.scalars, i)));
     }
 }
@@ -479,10 +480,10 @@ TEST_CASE("Orbit classes the mechanics can reach", "[mechanics][classify]") {
         q.params.k = 0.9;
         CHECK(solver::solve(q).orbit.cls == OrbitClass::rest_at_stop);
     }
-    SECTION("drifting: a window too short for two cycles") {
+    SECTION("sparse: a window too short for two and a half cycles") {
         auto pr = fig2a(100.0);
         pr.classify.window = 3.0;
-        CHECK(solver::solve(pr).orbit.cls == OrbitClass::drifting);
+        CHECK(solver::solve(pr).orbit.cls == OrbitClass::sparse);
     }
     SECTION("failed: an invalid sampled friction law is recorded, not thrown") {
         auto pr = fig2a(10.0);
@@ -547,40 +548,7 @@ TEST_CASE("Stick classes: P1_stick and P2_stick, with canonical patterns", "[mec
     check_invariants(r);
 }
 
-TEST_CASE("Classifier rules and precedence on synthetic marks", "[classify]") {
-    using solver::Mark;
-    solver::ClassifyOptions opt;
-    opt.window = 50.0;
-    std::vector<Mark> m;
-    for (int i = 0; i < 30; ++i) {  // two impacts at +1 per cycle, unequal spacing: periodic_other
-        m.push_back({100.0 - 3.0 * i, '+', 1.0});
-        m.push_back({100.0 - 3.0 * i - 1.0, '+', 0.5});
-    }
-    std::sort(m.begin(), m.end(), [](const Mark& a, const Mark& b) { return a.tau < b.tau; });
-    auto o = solver::classify(m, 100.0, opt, {});
-    CHECK(o.cls == OrbitClass::periodic_other);
-    CHECK(o.pattern == "++");
-    CHECK(o.period == Approx(3.0));
-    // precedence: failed > contact_lost > rest_at_stop > periodic
-    CHECK(solver::classify(m, 100.0, opt, {true, true, true}).cls == OrbitClass::failed);
-    CHECK(solver::classify(m, 100.0, opt, {false, true, true}).cls == OrbitClass::contact_lost);
-    CHECK(solver::classify(m, 100.0, opt, {false, false, true}).cls == OrbitClass::rest_at_stop);
-    // periods that disagree beyond rtol: drifting, but the pattern of the last cycle is kept
-    std::vector<Mark> d;
-    double t = 0.0;
-    for (int i = 0; i < 40; ++i) {
-        t += 2.0 * (1.0 + 0.01 * i);
-        d.push_back({t, '+', 1.0});
-        d.push_back({t + 0.5, '-', 0.3});
-    }
-    o = solver::classify(d, t + 1.0, opt, {});
-    CHECK(o.cls == OrbitClass::drifting);
-    CHECK(o.pattern == "+-");
-    CHECK(std::isnan(o.period));
-    // a rtol looser than the drift across the window (periods grow 1 % a cycle, ~12 cycles) accepts it
-    opt.rtol = 0.25;
-    CHECK(solver::classify(d, t + 1.0, opt, {}).cls == OrbitClass::P2_slip);
-}
+// The classifier's rules on synthetic marks: tests/solver/test_classify.cpp.
 
 TEST_CASE("A load table that unloads opens the contact: contact_lost", "[mechanics][contact]") {
     auto pr = fig2a(12.0);

@@ -38,6 +38,8 @@ class Design;
 namespace tribomc::ensemble {
 
 constexpr std::size_t kReasonLength = 96;
+/// Bytes of /samples/pattern (a cycle has at most 32 symbols, docs/classes.md §2; NUL-padded).
+constexpr std::size_t kPatternLength = 32;
 
 /// The shape of a result file: what its datasets hold.
 struct Layout {
@@ -50,6 +52,10 @@ struct Layout {
     /// at the end (events.hpp); events_cap is the per-sample cap on stored events.
     bool events = false;
     std::int64_t events_cap = 0;
+    /// Bush models: the motion datasets /samples/settled, /samples/pattern and
+    /// /samples/orbit_timeline (N × timeline windows); 0 for test models and for files written
+    /// before the motion types (docs/classes.md).
+    std::int64_t timeline = 0;
     std::int64_t d() const { return static_cast<std::int64_t>(inputs.size()); }
     std::int64_t T() const { return static_cast<std::int64_t>(series_tau.size()); }
 };
@@ -79,12 +85,17 @@ struct RowBlock {
     std::vector<double> inputs;                 // count × d
     std::vector<std::vector<double>> scalars;   // per scalar column: count
     std::vector<std::int8_t> status, orbit;     // count
+    std::vector<std::int8_t> settled;           // count (layout.timeline > 0)
+    std::vector<char> pattern;                  // count × kPatternLength (layout.timeline > 0)
+    std::vector<std::int8_t> timeline;          // count × layout.timeline
     std::vector<char> reason;                   // count × kReasonLength
     std::vector<double> seconds;                // count
     std::vector<std::vector<double>> series;    // per series: count × T
     void reset(const Layout& L, std::int64_t begin, std::int64_t capacity);
     /// Store reason text of local row j (truncated to kReasonLength − 1 bytes at a UTF-8 boundary).
     void set_reason(std::int64_t j, const std::string& r);
+    /// Store the pattern of local row j (at most kPatternLength bytes, NUL-padded).
+    void set_pattern(std::int64_t j, const std::string& p);
 };
 
 /// Phase 2: the file opened on every rank with the MPI-IO driver. Construct and destroy
@@ -95,7 +106,8 @@ public:
     ParallelFile(MPI_Comm comm, const std::string& path);
     ~ParallelFile();
     const Layout& layout() const { return layout_; }
-    /// Write a block: inputs, scalars, orbit, reason text, timing, series, then status.
+    /// Write a block: inputs, scalars, orbit (and the motion datasets), reason text, timing,
+    /// series, then status.
     void write(const RowBlock& b);
     void read_status(std::int64_t row0, std::int64_t n, std::int8_t* out) const;
     void read_orbit(std::int64_t row0, std::int64_t n, std::int8_t* out) const;
@@ -111,13 +123,14 @@ public:
 private:
     io::Handle file_, fapl_, dxpl_;
     io::Handle inputs_, status_, orbit_, reason_, seconds_;
+    io::Handle settled_, pattern_, timeline_;  // layout.timeline > 0
     std::vector<io::Handle> scalars_, series_;
-    io::Handle reason_type_, orbit_type_;
+    io::Handle reason_type_, orbit_type_, pattern_type_;
     Layout layout_;
     double write_seconds_ = 0.0;
 };
 
-/// The HDF5 enum of orbit classes (MODEL.md names, values 0..10 as solver::OrbitClass).
+/// The HDF5 enum of orbit classes (MODEL.md names, values 0..14 as solver::OrbitClass).
 io::Handle orbit_enum_type();
 
 /// Root attributes of an existing file (for --resume checks and summary).

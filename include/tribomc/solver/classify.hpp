@@ -1,7 +1,12 @@
-// Orbit classes (MODEL.md "Orbit classes") from the marks a trajectory leaves: impacts, stick
-// phases, rests and turning points, over a settling window at the end of the horizon.
+// Motion types (MODEL.md "Orbit classes — revised"; docs/classes.md) from the marks a trajectory
+// leaves: impacts, stick phases, rests and turning points. The type is read from the symbol
+// sequence of a window alone; whether it has settled (times and values repeating to rtol), its
+// period and its cycle drift are answered beside it; end states take precedence. The same rules
+// classify the classification window at the end of the horizon and the K timeline windows.
 #pragma once
 
+#include <span>
+#include <string>
 #include <vector>
 
 #include "tribomc/solver/options.hpp"
@@ -9,27 +14,36 @@
 
 namespace tribomc::solver {
 
-/// One mark: '+' / '-' an impact at φ = +1 / −1 (value: velocity before), 's' a stick phase begins
-/// (value: φ), 'r' a rest at the stop begins, 'm' a maximum of φ in slip (value: φ; lets motion
-/// without impacts be classified).
-struct Mark {
-    double tau;
-    char sym;
-    double value;
+/// The pattern analysis of one window (docs/classes.md §2–§3): the motion type from the symbols,
+/// and beside it settledness, period and cycle drift.
+struct WindowMotion {
+    OrbitClass cls = OrbitClass::sparse;
+    bool settled = false;
+    double period = std::numeric_limits<double>::quiet_NaN();
+    double cycle_drift = std::numeric_limits<double>::quiet_NaN();
+    std::string pattern;
 };
 
-struct EndState {
-    bool failed = false;
-    bool contact_open = false;  // contact open at the end of the horizon
-    bool resting = false;       // at rest against a stop at the end of the horizon
-};
+/// Classify the marks of one window (in time order, turning points 'm' included) by their pattern
+/// alone, end states not considered.
+WindowMotion classify_marks(std::span<const Mark> marks, double rtol);
 
-/// The settled motion. Precedence: failed > contact_lost > rest_at_stop > periodic classes > drifting.
-/// A periodic class needs the symbol pattern to repeat over the window (at least two full cycles)
-/// and successive periods, impact velocities and stick positions to agree within rtol.
-Orbit classify(const std::vector<Mark>& marks, double horizon, const ClassifyOptions& opt, const EndState& end);
+/// The class of a window given the state at its end (docs/classes.md §4):
+/// failed > runaway > contact_lost > rest_at_stop > the pattern class.
+OrbitClass with_end_state(OrbitClass pattern, const EndState& at_end);
+
+/// The state at time t from the trace's state changes (tau <= t counts); t >= horizon gives the
+/// trace's own end state.
+EndState state_at(const Trace& trace, double t, double horizon);
+
+/// The sample's orbit (docs/classes.md §5): the classification window [horizon − window, horizon]
+/// with settledness, and the motion type in each of opt.timeline windows tiling [0, horizon].
+Orbit classify(const Trace& trace, double horizon, const ClassifyOptions& opt);
 
 /// The effective window length (opt.window, or 30 % of the horizon when 0).
 double classify_window(double horizon, const ClassifyOptions& opt);
+
+/// The K + 1 edges of the timeline windows: horizon·k/K, the last exactly the horizon.
+std::vector<double> timeline_edges(double horizon, int K);
 
 }  // namespace tribomc::solver

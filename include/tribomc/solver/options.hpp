@@ -81,8 +81,11 @@ struct SolverOptions {
 struct ClassifyOptions {
     /// Length (in τ) of the settling window at the end of the horizon; 0 means 30 % of the horizon.
     double window = 0.0;
-    /// Relative tolerance for successive periods (and impact velocities) to agree.
+    /// Relative tolerance for successive periods (and impact velocities) to agree: `settled`.
     double rtol = 1e-3;
+    /// K windows of equal width horizon/K that tile the horizon, each classified by the same
+    /// rules: the motion type over time (Orbit::timeline, /samples/orbit_timeline).
+    int timeline = 10;
 };
 
 struct OutputOptions {
