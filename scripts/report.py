@@ -5,7 +5,12 @@ usage: /usr/bin/python3 scripts/report.py FILE.h5 --out DIR
 
 Figures (each written when the file has the data for it; index.md lists what was made):
   hist_<scalar>.png        histograms of p_max, theta_max, wear_final (/summary/<scalar>/histogram_*)
-  classes.png              orbit-class probabilities with their 95 % Wilson intervals (/summary/orbit)
+  classes.png              motion-type probabilities with their 95 % Wilson intervals, each bar split
+                           into settled and unsettled samples (/summary/orbit, settled_counts)
+  motion_over_time.png     the motion type over tau: the timeline windows' class probabilities
+                           stacked, and each class with its 95 % Wilson band (/summary/orbit_timeline)
+  survival.png             P(contact still closed at tau), P(no rest yet), P(no stick yet): survival
+                           curves with the pointwise Wilson and the simultaneous band (/summary/survival)
   bands.png                p, theta(1, tau) and wear over time: mean, 25-75 % and 5-95 % bands
                            (/summary/series/<name>, /series/tau)
   sobol_<output>.png       S1 and ST with their CIs per input (/sensitivity/<output>, saltelli designs);
@@ -51,6 +56,8 @@ UNITS = {
     "theta_max": ("T_star", "K"), "theta_final": ("T_star", "K"), "theta": ("T_star", "K"),
     "wear_final": ("U0", "m"), "wear": ("U0", "m"),
     "period": ("t_star", "s"), "tau": ("t_star", "s"),
+    "tau_contact_lost": ("t_star", "s"), "tau_rest": ("t_star", "s"), "tau_first_stick": ("t_star", "s"),
+    "tau_runaway": ("t_star", "s"),
     "v_impact_max": ("Delta_phi/t_star", "rad/s"), "v": ("Delta_phi/t_star", "rad/s"),
     "phi": ("Delta_phi", "rad"), "impact_energy": ("E_star", "J/m"),
 }
@@ -163,6 +170,24 @@ def histograms(f, out, made, ph=None):
         save(fig, out, f"hist_{s}.png", made, f"Histogram of {label} over the valid samples of the design.{how}")
 
 
+# The classes that have a settledness (docs/classes.md §3): the pattern classes with a symbol period.
+PERIODIC = ("P1_slip", "P1_stick", "P2_slip", "P2_stick", "P0_slip", "P0_stick", "periodic_other")
+
+
+# One colour per class name, the same in every figure (by name, never by enum position: a file
+# written before the motion types has its own list, with `drifting`). Motion in strong colours,
+# "cannot tell" in greys, the end states in red/brown/black.
+CLASS_COLOURS = {
+    "P1_slip": "#1f77b4", "P1_stick": "#aec7e8", "P2_slip": "#ff7f0e", "P2_stick": "#ffbb78", "P0_slip": "#2ca02c",
+    "P0_stick": "#98df8a", "steady_slip": "#bcbd22", "periodic_other": "#e377c2", "sparse": "#c7c7c7",
+    "irregular": "#7f7f7f", "rest_at_stop": "#8c564b", "contact_lost": "#d62728", "runaway": "#9467bd",
+    "failed": "#000000", "none": "#f7f7f7", "drifting": "#9edae5"}
+
+
+def class_colour(name):
+    return CLASS_COLOURS.get(name, "#17becf")
+
+
 def classes(f, out, made):
     if "summary/orbit/probability" not in f:
         return
@@ -170,16 +195,140 @@ def classes(f, out, made):
     p = f["summary/orbit/probability"][()]
     ci = f["summary/orbit/probability_ci"][()]
     cnt = f["summary/orbit/counts"][()]
+    total = max(int(cnt.sum()), 1)
+    settled = f["summary/orbit/settled_counts"][()] if "summary/orbit/settled_counts" in f else None
     keep = [k for k in range(len(names)) if cnt[k] > 0] or list(range(len(names)))
-    fig, ax = plt.subplots(figsize=(6, 3.2))
+    fig, ax = plt.subplots(figsize=(6.5, 3.4))
     x = np.arange(len(keep))
-    ax.bar(x, p[keep], color="tab:blue", alpha=0.7)
+    if settled is None:  # a file written before the motion types: one bar per class
+        ax.bar(x, p[keep], color="tab:blue", alpha=0.7)
+        how = ""
+    else:
+        ps = np.array([settled[k] / total for k in keep])
+        per = np.array([names[k] in PERIODIC for k in keep])
+        ax.bar(x[per], ps[per], color="tab:blue", label="settled")
+        ax.bar(x[per], (p[keep] - ps)[per], bottom=ps[per], color="tab:blue", alpha=0.35, label="not settled")
+        ax.bar(x[~per], p[keep][~per], color="tab:gray", alpha=0.6, label="no period (sparse, irregular, end states)")
+        ax.legend(fontsize=7, loc="upper right")
+        how = (" Each bar of a periodic motion type is split into the samples whose event times and values repeat to"
+               " classify.rtol over the window (settled, dark) and those whose motion still changes (light).")
     ax.errorbar(x, p[keep], yerr=[p[keep] - ci[keep, 0], ci[keep, 1] - p[keep]], fmt="none", ecolor="k", capsize=4)
     ax.set_xticks(x, [names[k] for k in keep], rotation=30, ha="right")
     ax.set_ylabel("probability")
     ax.set_ylim(0, 1)
-    ax.set_title(f"orbit classes ({int(cnt.sum())} samples; 95 % Wilson intervals)")
-    save(fig, out, "classes.png", made, "Probability of each orbit class that occurs, with 95 % Wilson intervals.")
+    ax.set_title(f"motion types ({int(cnt.sum())} samples; 95 % Wilson intervals)", fontsize=10)
+    save(fig, out, "classes.png", made,
+         "Probability of each motion type that occurs in the classification window, with 95 % Wilson intervals." + how)
+
+
+def steps(edges, y):
+    """A piecewise-constant curve over the windows: (x, y) with each value held across its window."""
+    return np.repeat(edges, 2)[1:-1], np.repeat(y, 2)
+
+
+def motion_over_time(f, out, made, ph=None):
+    g = f.get("summary/orbit_timeline")
+    if g is None or "probability" not in g:
+        return
+    names = strings(f["summary/orbit/classes"])
+    e, p, ci = g["window_edges"][()], g["probability"][()], g["probability_ci"][()]
+    keep = [k for k in range(len(names)) if p[:, k].max() > 0]
+    scale, unit = (ph.nominal["t_star"], "t [s]") if ph is not None else (1.0, "τ")
+    x = e * scale
+    fig, (a1, a2) = plt.subplots(2, 1, figsize=(7, 5.4), sharex=True, gridspec_kw={"height_ratios": [3, 2]})
+    xs = steps(x, p[:, 0])[0]
+    a1.stackplot(xs, [steps(x, p[:, k])[1] for k in keep], labels=[names[k] for k in keep],
+                 colors=[class_colour(names[k]) for k in keep], alpha=0.85)
+    a1.set_ylim(0, 1)
+    a1.set_xlim(x[0], x[-1])
+    a1.set_ylabel("probability (stacked)")
+    a1.legend(fontsize=7, loc="upper left", bbox_to_anchor=(1.01, 1))
+    n = int(g["n"][()]) if "n" in g else None
+    a1.set_title(f"motion type over time ({len(e) - 1} windows" + (f", {n} samples)" if n else ")"), fontsize=10)
+    for k in keep:
+        c = class_colour(names[k])
+        a2.fill_between(*steps(x, ci[:, k, 0]), steps(x, ci[:, k, 1])[1], color=c, alpha=0.25, lw=0)
+        a2.plot(*steps(x, p[:, k]), color=c, lw=1.2)
+    a2.set_ylim(0, 1)
+    a2.set_ylabel("probability, 95 % CI")
+    a2.set_xlabel(unit)
+    how = "" if ph is None else f" Windows in τ, shown at the nominal t* = {fmt(ph.nominal['t_star'])} s."
+    save(fig, out, "motion_over_time.png", made,
+         "The motion type in each window of the timeline ([classify] timeline windows tiling the horizon): the"
+         " classes' probabilities stacked (top) and each with its 95 % Wilson interval (bottom; shaded)." + how)
+
+
+def wilson(k, n, z=1.959963984540054):
+    """Wilson score interval of k successes in n (arrays), as the C++ (uq::wilson_interval)."""
+    k, n = np.asarray(k, float), np.asarray(n, float)
+    p = np.where(n > 0, k / np.maximum(n, 1), np.nan)
+    z2n = z * z / np.maximum(n, 1)
+    centre = (p + 0.5 * z2n) / (1 + z2n)
+    half = z / (1 + z2n) * np.sqrt(p * (1 - p) / np.maximum(n, 1) + 0.25 * z2n / np.maximum(n, 1))
+    return np.where(k == 0, 0.0, np.maximum(0, centre - half)), np.where(k == n, 1.0, np.minimum(1, centre + half))
+
+
+def survival_physical(f, ph, event, tau):
+    """P(t_event > t) with t = tau*t_star of each sample (its own scale), at t = tau*t_star(nominal),
+    with the pointwise Wilson interval; None without per-sample scales."""
+    col = f"samples/tau_{event}"
+    if not ph.per_sample or col not in f:
+        return None
+    rows = summary_rows(f)
+    t_ev = (f[col][()] * ph.rows["t_star"])[rows]
+    t = tau * ph.nominal["t_star"]
+    alive = np.array([np.sum(~(t_ev <= x)) for x in t])  # NaN (never reached) survives
+    lo, hi = wilson(alive, rows.sum())
+    return t, alive / max(rows.sum(), 1), lo, hi
+
+
+def survival(f, out, made, ph=None):
+    g = f.get("summary/survival")
+    if g is None:
+        return
+    labels = {"contact_lost": "contact still closed", "rest": "no rest at a stop yet", "first_stick": "no stick yet",
+              "runaway": "no thermal runaway yet"}
+    colours = {"contact_lost": "tab:red", "rest": "tab:green", "first_stick": "tab:purple", "runaway": "tab:orange"}
+    fig, ax = plt.subplots(figsize=(6.5, 3.6))
+    lowest, per_sample, never = 1.0, False, []
+    for ev in g:
+        s = g[ev]
+        tau, p, ci = s["tau"][()], s["probability"][()], s["probability_ci"][()]
+        if np.all(p == 1.0):  # no sample reached it: one line at 1 would hide the others
+            never.append(labels.get(ev, ev).replace(" yet", ""))
+            continue
+        band = s["band_simultaneous"][()] if "band_simultaneous" in s else None
+        x = tau
+        conv = survival_physical(f, ph, ev, tau) if ph is not None else None
+        if conv is not None:
+            x, p, lo, hi = conv
+            ci = np.stack([lo, hi], axis=1)
+            band, per_sample = None, True  # the stored band is for the dimensionless curve
+        elif ph is not None:
+            x = tau * ph.nominal["t_star"]
+        c = colours.get(ev, "k")
+        ax.plot(x, p, color=c, lw=1.5, label=labels.get(ev, ev))
+        ax.fill_between(x, ci[:, 0], ci[:, 1], color=c, alpha=0.25, lw=0)
+        if band is not None:
+            ax.plot(x, band[:, 0], color=c, lw=0.8, ls="--")
+            ax.plot(x, band[:, 1], color=c, lw=0.8, ls="--")
+        lowest = min(lowest, float(np.nanmin(band[:, 0] if band is not None else ci[:, 0])))
+    ax.set_ylim(max(0.0, lowest - 0.05 * (1 - lowest) - 0.01), 1.005)
+    ax.set_xlabel("τ" if ph is None else "t [s]")
+    ax.set_ylabel("P(not reached by τ)" if ph is None else "P(not reached by t)")
+    ax.legend(fontsize=8, loc="lower left")
+    n = int(g[list(g)[0]]["n"][()]) if len(g) and "n" in g[list(g)[0]] else 0
+    ax.set_title(f"survival of the first-passage times ({n} samples with status ok)", fontsize=10)
+    if never:
+        ax.text(0.99, 0.02, "P = 1 throughout (no sample reached it): " + ", ".join(never), transform=ax.transAxes,
+                ha="right", va="bottom", fontsize=7)
+    how = ("" if ph is None else
+           " Physical units: each sample's first-passage time converted with its own t* (the band then pointwise only)."
+           if per_sample else f" Physical units: τ times the nominal t* = {fmt(ph.nominal['t_star'])} s.")
+    save(fig, out, "survival.png", made,
+         "Survival curves P(event not reached by τ) over the samples with status ok: shaded, the 95 % Wilson interval"
+         " at each τ (pointwise: for reading one time); dashed, the 95 % band that holds for the whole curve at once"
+         " (simultaneous: DKW at α/2 intersected with Bonferroni-Wilson at α/2T, docs/classes.md §7)." + how)
 
 
 def physical_bands(f, ph, names):
@@ -311,16 +460,15 @@ def regime(f, out, made):
     ml = f["regime/most_likely"][()]
     pr = f["regime/probability"][()]
     present = sorted(set(int(c) for c in ml.ravel() if c >= 0))
-    cmap = plt.get_cmap("tab10")
     rgba = np.ones(ml.shape + (4,))
     for c in present:
-        rgba[ml == c] = cmap(present.index(c) % 10)
+        rgba[ml == c] = matplotlib.colors.to_rgba(class_colour(cls[c]))
     rgba[..., 3] = np.where(ml >= 0, 0.25 + 0.75 * pr, 0.0)
     fig, ax = plt.subplots(figsize=(5.5, 4))
     ax.imshow(np.transpose(rgba, (1, 0, 2)), origin="lower", aspect="auto", extent=(ex[0], ex[-1], ey[0], ey[-1]),
               interpolation="nearest")
     for c in present:
-        ax.scatter([], [], color=cmap(present.index(c) % 10), marker="s", label=cls[c])
+        ax.scatter([], [], color=class_colour(cls[c]), marker="s", label=cls[c])
     ax.legend(fontsize=7, loc="upper left", bbox_to_anchor=(1.01, 1))
     ax.set_xlabel(input_label(ins[0]))
     ax.set_ylabel(input_label(ins[1]))
@@ -340,12 +488,13 @@ def bifurcation_from_events(f, inp, max_impacts=64):
     tau, vb = f["events/tau"][()], f["events/v_before"][()]
     kinds = f["events/kind"][()]
     impact = h5py.check_enum_dtype(f["events/kind"].dtype)["impact"]
+    failed = h5py.check_enum_dtype(f["samples/orbit"].dtype)["failed"]  # by name: files differ in their enum
     ks, os_, off, vs = [], [], [0], []
     for i in range(st.size):
         if st[i] < 0:
             continue
         ks.append(x[i])
-        os_.append(ob[i] if st[i] == 0 else 10)
+        os_.append(ob[i] if st[i] == 0 else failed)
         if st[i] == 0:
             sl = slice(eo[i], eo[i + 1])
             m = (kinds[sl] == impact) & (tau[sl] >= horizon - window) & np.isfinite(vb[sl])
@@ -376,10 +525,9 @@ def bifurcation(f, out, made):
     xs = np.repeat(k, np.diff(off))
     cs = np.repeat(orbit, np.diff(off))
     fig, ax = plt.subplots(figsize=(6, 3.5))
-    cmap = plt.get_cmap("tab10")
-    for j, c in enumerate(sorted(set(cs.tolist()))):
+    for c in sorted(set(cs.tolist())):
         m = cs == c
-        ax.scatter(xs[m], v[m], s=4, color=cmap(j % 10), label=names.get(c, str(c)))
+        ax.scatter(xs[m], v[m], s=4, color=class_colour(names.get(c, str(c))), label=names.get(c, str(c)))
     ax.set_xlabel(input_label(inp))
     ax.set_ylabel("impact speed |v⁻|")
     ax.legend(fontsize=7, markerscale=3)
@@ -409,6 +557,43 @@ def convergence(f, out, made):
     a1.set_title(f"{outname}: CI vs N (dotted: N^-1/2)", fontsize=9)
     a2.set_title("what the accuracy costs", fontsize=9)
     save(fig, out, "convergence.png", made, f"Half-width of the {outname} CI against N and against wall time, batch by batch.")
+
+
+def motion_tables(f):
+    """The motion-type table (with settled counts), the timeline and the survival at four times."""
+    md = []
+    names = strings(f["summary/orbit/classes"])
+    cnt, p, ci = f["summary/orbit/counts"][()], f["summary/orbit/probability"][()], f["summary/orbit/probability_ci"][()]
+    st = f["summary/orbit/settled_counts"][()] if "summary/orbit/settled_counts" in f else None
+    md.append("| orbit class | count |" + (" settled | unsettled |" if st is not None else "") + " probability | 95 % Wilson CI |")
+    md.append("|---|---|" + ("---|---|" if st is not None else "") + "---|---|")
+    for k, nm in enumerate(names):
+        if cnt[k] > 0:
+            sc = "" if st is None else (f" {st[k]} | {cnt[k] - st[k]} |" if nm in PERIODIC else " - | - |")
+            md.append(f"| {nm} | {cnt[k]} |{sc} {fmt(p[k])} | [{fmt(ci[k, 0])}, {fmt(ci[k, 1])}] |")
+    md.append("")
+    g = f.get("summary/orbit_timeline")
+    if g is not None and "probability" in g:
+        e, tp = g["window_edges"][()], g["probability"][()]
+        keep = [k for k in range(len(names)) if tp[:, k].max() > 0]
+        md.append("Motion type over time (probability per window; intervals in /summary/orbit_timeline/probability_ci):\n")
+        md.append("| window τ | " + " | ".join(names[k] for k in keep) + " |")
+        md.append("|---|" + "---|" * len(keep))
+        for w in range(len(e) - 1):
+            md.append(f"| [{fmt(e[w])}, {fmt(e[w + 1])}] | " + " | ".join(fmt(tp[w, k]) for k in keep) + " |")
+        md.append("")
+    s = f.get("summary/survival")
+    if s is not None and len(s):
+        md.append("Survival P(not reached by τ) with the 95 % pointwise Wilson interval:\n")
+        md.append("| event | τ | P | 95 % CI |")
+        md.append("|---|---|---|---|")
+        for ev in s:
+            tau, pr, pc = s[ev]["tau"][()], s[ev]["probability"][()], s[ev]["probability_ci"][()]
+            for q in (0.25, 0.5, 0.75, 1.0):
+                i = int(np.argmin(np.abs(tau - (tau[0] + q * (tau[-1] - tau[0])))))
+                md.append(f"| {ev} | {fmt(tau[i])} | {fmt(pr[i])} | [{fmt(pc[i, 0])}, {fmt(pc[i, 1])}] |")
+        md.append("")
+    return md
 
 
 def tables(f):
@@ -455,14 +640,7 @@ def tables(f):
             md.append(f"| {s} | {unit} | {v.size} | {fmt(float(v.mean()))} | {fmt(sd)} | {fmt(q05)} | {fmt(q50)} | {fmt(q95)} |")
         md.append("")
     if "summary/orbit/counts" in f:
-        names = strings(f["summary/orbit/classes"])
-        cnt, p, ci = f["summary/orbit/counts"][()], f["summary/orbit/probability"][()], f["summary/orbit/probability_ci"][()]
-        md.append("| orbit class | count | probability | 95 % Wilson CI |")
-        md.append("|---|---|---|---|")
-        for k, nm in enumerate(names):
-            if cnt[k] > 0:
-                md.append(f"| {nm} | {cnt[k]} | {fmt(p[k])} | [{fmt(ci[k, 0])}, {fmt(ci[k, 1])}] |")
-        md.append("")
+        md += motion_tables(f)
     if "sensitivity" in f:
         md.append("### Sensitivity rankings (most influential first)\n")
         md.append("| output | ranked by | ranking |")
@@ -492,6 +670,8 @@ def main():
         ph = physical(f)
         histograms(f, a.out, made, ph)
         classes(f, a.out, made)
+        motion_over_time(f, a.out, made, ph)
+        survival(f, a.out, made, ph)
         bands(f, a.out, made, ph)
         for step in (sensitivity, regime, bifurcation, convergence):
             step(f, a.out, made)

@@ -38,3 +38,10 @@ add_test(NAME "cli: summary --top and solve --sample argmax:/argmin: find the ex
                  ${CMAKE_SOURCE_DIR}/ensembles/default.toml ${CMAKE_CURRENT_BINARY_DIR}/extremes)
 set_tests_properties("cli: summary --top and solve --sample argmax:/argmin: find the extreme samples numpy finds; --events all"
   PROPERTIES LABELS cli ENVIRONMENT "${TRIBOMC_TEST_ENV}" TIMEOUT 120)
+# The motion type computed independently (Python, MODEL.md's rule) from the event list solve --json
+# prints agrees with the solver's orbit on the paper scenes, the heat-and-wear default and cases
+# that reach stick, rest and loss of contact (docs/classes.md).
+add_test(NAME "cli: the motion type from solve --json's events (an independent Python classifier) agrees with orbit"
+         COMMAND ${_py} ${CMAKE_CURRENT_SOURCE_DIR}/check_classes.py $<TARGET_FILE:tribomc> ${CMAKE_SOURCE_DIR})
+set_tests_properties("cli: the motion type from solve --json's events (an independent Python classifier) agrees with orbit"
+  PROPERTIES LABELS cli TIMEOUT 120)

@@ -132,3 +132,10 @@ add_test(NAME "ensemble: run FILE.h5 --resume continues a killed file from its s
                  ${CMAKE_CURRENT_SOURCE_DIR}/scenes/kill.toml ${CMAKE_CURRENT_BINARY_DIR}/resume_from_file)
 set_tests_properties("ensemble: run FILE.h5 --resume continues a killed file from its stored scene, also from FILE.h5.tmp"
                      PROPERTIES ENVIRONMENT "${TRIBOMC_TEST_ENV}" TIMEOUT 180)
+# Motion types (issue 14; docs/classes.md): the timeline, the settled counts and the survival curves
+# against numpy on /samples; summary and report.py on a file written before the motion types.
+add_test(NAME "motion: timeline, settled counts and survival equal numpy on /samples; older files still open"
+         COMMAND ${_py3} ${CMAKE_CURRENT_SOURCE_DIR}/check_motion.py $<TARGET_FILE:tribomc> ${CMAKE_SOURCE_DIR}
+                 ${CMAKE_CURRENT_BINARY_DIR}/motion)
+set_tests_properties("motion: timeline, settled counts and survival equal numpy on /samples; older files still open"
+                     PROPERTIES ENVIRONMENT "${TRIBOMC_TEST_ENV}" TIMEOUT 120)

@@ -2,7 +2,8 @@
 """scripts/report.py on small result files of `tribomc run` (issue 5 item 7): every figure exists.
 
 1. ensembles/sensitivity.toml at N = 8 (56 solves, 2 ranks): histograms of p_max, theta_max,
-   wear_final, class probabilities, p/theta/wear bands, Sobol bars per output, the regime map.
+   wear_final, class probabilities (settled / unsettled), the motion type over time, the survival
+   curves, p/theta/wear bands, Sobol bars per output, the regime map.
 2. ensembles/bifurcation-k.toml at 9 points with outputs.events on: the bifurcation diagram.
 3. A copy of file 1 with a /convergence group as a stop-on-target run stores it (the run loop's
    batches are not wired into run.cpp yet, see docs/sensitivity.md): the convergence figure.
@@ -55,7 +56,8 @@ def main():
     sens = os.path.join(work, "sens.h5")
     run("ensembles/sensitivity.toml", sens, ["design.samples=8", "sensitivity.bootstrap=50"])
     idx = report(sens, os.path.join(work, "sens"),
-                 ["hist_p_max.png", "hist_theta_max.png", "hist_wear_final.png", "classes.png", "bands.png",
+                 ["hist_p_max.png", "hist_theta_max.png", "hist_wear_final.png", "classes.png", "motion_over_time.png",
+                  "survival.png", "bands.png",
                   "sobol_p_max.png", "sobol_theta_max.png", "sobol_wear_final.png", "regime.png"])
     check("| p_max |" in idx and "| orbit class |" in idx and "Sensitivity rankings" in idx,
           "index.md has the scalar, class and ranking tables")

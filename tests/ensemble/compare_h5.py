@@ -1,10 +1,13 @@
 #!/usr/bin/python3
 """Compare the /inputs, /samples and (where either file has it) /events groups of two tribomc
-result files bit for bit.
+result files bit for bit, and the motion statistics of the post-pass (/summary/orbit counts and
+settled_counts, /summary/orbit_timeline, /summary/survival: docs/classes.md §7).
 
-usage: compare_h5.py A.h5 B.h5 [--expect-complete]
+usage: compare_h5.py A.h5 B.h5 [--expect-complete] [--expect-motion]
 Exit 0 when every dataset under those groups has the same shape, type and bytes (NaN compared by
-bit pattern) and /events has the same attributes, 1 otherwise (the differences are listed)."""
+bit pattern) and /events has the same attributes, 1 otherwise (the differences are listed).
+--expect-motion: both files must have the motion datasets (/samples/orbit_timeline, settled,
+pattern and the /summary ones above), so that their comparison is not vacuous."""
 import sys
 
 import h5py
@@ -42,7 +45,22 @@ def main(argv):
                 groups.pop()
             elif dict(a["events"].attrs) != dict(b["events"].attrs):
                 bad.append(f"events: attributes {dict(a['events'].attrs)} vs {dict(b['events'].attrs)}")
-        for group in groups:
+        motion = [g for g in ("summary/orbit_timeline", "summary/survival") if g in a or g in b]
+        if "--expect-motion" in argv:
+            for f, p in ((a, a_path), (b, b_path)):
+                for need in ("samples/orbit_timeline", "samples/settled", "samples/pattern", "summary/orbit/settled_counts",
+                             "summary/orbit_timeline/probability", "summary/survival/contact_lost/probability"):
+                    if need not in f:
+                        bad.append(f"{p}: no /{need}")
+        for name in ("summary/orbit/counts", "summary/orbit/settled_counts"):
+            if (name in a) != (name in b):
+                bad.append(f"{name}: only in one file")
+            elif name in a and as_bytes(a[name]) != as_bytes(b[name]):
+                bad.append(f"{name}: values differ")
+        for group in groups + motion:
+            if group not in a or group not in b:
+                bad.append(f"{group}: only in one file")
+                continue
             da, db = datasets(a, group), datasets(b, group)
             if sorted(da) != sorted(db):
                 bad.append(f"{group}: members differ: {sorted(da)} vs {sorted(db)}")
@@ -55,7 +73,7 @@ def main(argv):
                     bad.append(f"{name}: values differ")
         n = a["samples/status"].shape[0]
         st = a["samples/status"][()]
-        print(f"compared {a_path} and {b_path} ({', '.join('/' + g for g in groups)}): {n} rows, "
+        print(f"compared {a_path} and {b_path} ({', '.join('/' + g for g in groups + motion)}): {n} rows, "
               f"{int((st == 0).sum())} ok, {int((st == 1).sum())} failed, {int((st < 0).sum())} not run"
               + (f", {int(a['events/offsets'][-1])} events" if "events" in groups and "offsets" in a["events"] else ""))
     for line in bad:

@@ -42,7 +42,7 @@ PY
 resume_and_compare() {  # MODE
   mpiexec -n 2 "$bin" run "$scene" --out part.h5 --resume --quiet
   [ ! -e part.h5.finishing ] || { echo "FAIL: $1: part.h5.finishing left after the resume"; exit 1; }
-  /usr/bin/python3 "$here/compare_h5.py" ref.h5 part.h5 --expect-complete
+  /usr/bin/python3 "$here/compare_h5.py" ref.h5 part.h5 --expect-complete --expect-motion
   echo "ok: $1: --resume gives /inputs and /samples bit-identical to the uninterrupted run"
 }
 

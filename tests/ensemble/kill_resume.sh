@@ -83,8 +83,8 @@ if [ "$events_on" = 1 ] && ! grep -q 'without a staged event log' resume.err; th
   echo "FAIL: the resumed run did not recompute the rows whose staged events were cut"; exit 1
 fi
 if [ -d ref.h5.events ] || [ -d part.h5.events ]; then echo "FAIL: staging directories left after complete runs"; exit 1; fi
-/usr/bin/python3 "$here/compare_h5.py" ref.h5 part.h5 --expect-complete
+/usr/bin/python3 "$here/compare_h5.py" ref.h5 part.h5 --expect-complete --expect-motion
 # --resume of the finished file computes nothing, keeps its /events and leaves no staging behind.
 mpiexec -n 2 "$bin" run "$scene" --out part.h5 --resume --quiet "$@"
 if [ -d part.h5.events ]; then echo "FAIL: a resume of a complete file left a staging directory"; exit 1; fi
-/usr/bin/python3 "$here/compare_h5.py" ref.h5 part.h5 --expect-complete
+/usr/bin/python3 "$here/compare_h5.py" ref.h5 part.h5 --expect-complete --expect-motion
