@@ -537,7 +537,7 @@ void print_survival_table(const Summary& s) {
     if (s.survival.empty()) return;
     const std::string u = s.survival_unit.empty() ? "tau" : "t [" + s.survival_unit + "]";
     fmt::print("survival: P(not reached by {}) over the ok samples; 95% Wilson interval at each time (pointwise) and the\n"
-               "DKW band that holds for the whole curve at once (simultaneous)\n",
+               "band that holds for the whole curve at once (simultaneous: DKW and Bonferroni-Wilson, docs/classes.md)\n",
                u == "tau" ? "tau" : "t");
     fmt::print("{:<14} {:>10} {:>8} {:>10} {:>26} {:>26}\n", "event", u, "n", "P", "95% CI (pointwise)",
                "95% band (simultaneous)");

@@ -250,6 +250,16 @@ def main():
             check(abs(got - naive) > 0.05 * got,
                   f"{name}: per-sample std {got:.4g} is not nominal scale x dimensionless std ({naive:.4g})")
         check(d["scales"]["P_star"]["max"] > 1.5 * d["scales"]["P_star"]["min"], "JSON: the P* range over the samples")
+        # Survival in seconds (docs/classes.md §7): P(tau_i * t*_i > t) at t = tau * t*(nominal).
+        ok = f["samples/status"][()] == 0
+        ts = f["inputs_dimensionless/t_star"][()][ok]
+        for ev, sv in d.get("survival", {}).items():
+            tau = f[f"summary/survival/{ev}/tau"][()]
+            t_ev = f[f"samples/tau_{ev}"][()][ok] * ts
+            want = [float(np.sum(~(t_ev <= t))) / ok.sum() for t in tau * float(f.attrs["t_star"])]
+            check(sv["unit"] == "s" and close(sv["t"][-1], tau[-1] * float(f.attrs["t_star"])) and sv["probability"] == want,
+                  f"survival/{ev} in s: each sample's first-passage time converted with its own t*")
+        check("contact_lost" in d.get("survival", {}), "summary --units physical --json has the survival curves")
     sal = os.path.join(work, "saltelli.h5")
     run(tribomc, os.path.join(src, "tests/ensemble/scenes/physical-scales.toml"), sal,
         ["design.kind=saltelli", "design.samples=8", "sensitivity.bootstrap=20"])
