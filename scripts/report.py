@@ -293,6 +293,8 @@ def survival(f, out, made, ph=None):
     lowest, per_sample, never = 1.0, False, []
     for ev in g:
         s = g[ev]
+        if "probability" not in s:  # no ok sample: nothing estimated (the post-pass stores no NaN)
+            continue
         tau, p, ci = s["tau"][()], s["probability"][()], s["probability_ci"][()]
         if np.all(p == 1.0):  # no sample reached it: one line at 1 would hide the others
             never.append(labels.get(ev, ev).replace(" yet", ""))
@@ -317,7 +319,7 @@ def survival(f, out, made, ph=None):
     ax.set_xlabel("τ" if ph is None else "t [s]")
     ax.set_ylabel("P(not reached by τ)" if ph is None else "P(not reached by t)")
     ax.legend(fontsize=8, loc="lower left")
-    n = int(g[list(g)[0]]["n"][()]) if len(g) and "n" in g[list(g)[0]] else 0
+    n = max((int(g[ev]["n"][()]) for ev in g if "n" in g[ev]), default=0)
     ax.set_title(f"survival of the first-passage times ({n} samples with status ok)", fontsize=10)
     if never:
         ax.text(0.99, 0.02, "P = 1 throughout (no sample reached it): " + ", ".join(never), transform=ax.transAxes,
@@ -588,6 +590,8 @@ def motion_tables(f):
         md.append("| event | τ | P | 95 % CI |")
         md.append("|---|---|---|---|")
         for ev in s:
+            if "probability" not in s[ev]:
+                continue
             tau, pr, pc = s[ev]["tau"][()], s[ev]["probability"][()], s[ev]["probability_ci"][()]
             for q in (0.25, 0.5, 0.75, 1.0):
                 i = int(np.argmin(np.abs(tau - (tau[0] + q * (tau[-1] - tau[0])))))
