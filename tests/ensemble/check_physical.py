@@ -252,7 +252,7 @@ def main():
         check(d["scales"]["P_star"]["max"] > 1.5 * d["scales"]["P_star"]["min"], "JSON: the P* range over the samples")
         # Survival in seconds (docs/classes.md §7): P(tau_i * t*_i > t) at t = tau * t*(nominal).
         ok = f["samples/status"][()] == 0
-        ts = f["inputs_dimensionless/t_star"][()][ok]
+        ts = f["physical/scales/t_star"][()][ok]
         for ev, sv in d.get("survival", {}).items():
             tau = f[f"summary/survival/{ev}/tau"][()]
             t_ev = f[f"samples/tau_{ev}"][()][ok] * ts
