@@ -8,6 +8,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <map>
 #include <memory>
 #include <optional>
 #include <string>
@@ -16,6 +17,7 @@
 #include "summary_top.hpp"
 #include "tribomc/cli/command.hpp"
 #include "tribomc/ensemble/sampler.hpp"
+#include "tribomc/ensemble/si_values.hpp"
 #include "tribomc/ensemble/target.hpp"
 #include "tribomc/io/h5.hpp"
 #include "tribomc/io/h5_read.hpp"
@@ -93,7 +95,9 @@ struct Summary {
     std::vector<Sens> sens;
     // /summary/<scalar>/exceed/<limit>/ (outputs.exceed): P(X > limit) with its Wilson interval.
     struct Exceed {
-        std::string output, limit;  // limit as stored (shortest round-trip text, dimensionless)
+        std::string output, limit;  // limit as stored: its text ("1.5" dimensionless, "12 K" in SI)
+        std::string unit;           // the SI base unit of a limit with a unit (issue 15), else ""
+        double value = NAN;         // the limit: dimensionless, or in `unit`
         double probability = NAN, lo = NAN, hi = NAN;
         std::int64_t n = 0, exceed = 0;
     };
@@ -103,6 +107,7 @@ struct Summary {
         std::string cls, output;
         double mean = NAN, std = NAN;
         std::int64_t n = 0;
+        std::string unit;  // --units physical: the SI unit of mean and std (empty: dimensionless)
     };
     std::vector<Conditional> conditional;
     // /regime: the inputs, the classes, and how many cells each class wins.
@@ -213,6 +218,8 @@ Summary load(const std::string& path) {
             x.output = n;
             x.limit = lim;
             x.probability = read_one(f, e + "probability");
+            x.value = io::exists(f, e + "limit") ? read_one(f, e + "limit") : std::stod(lim);  // files before issue 15: the name
+            if (io::exists(f, e + "unit")) x.unit = io::read_strings(f, e + "unit").at(0);
             if (io::exists(f, e + "ci")) {
                 auto ci = io::read_doubles(f, e + "ci");
                 if (ci.size() == 2) x.lo = ci[0], x.hi = ci[1];
@@ -287,6 +294,50 @@ Summary load(const std::string& path) {
         s.bif_points = static_cast<std::int64_t>(io::read_doubles(f, "bifurcation/v_impact").size());
     }
     return s;
+}
+
+// The orbit class of every row by the names of the file's own enum (a file written before the
+// classes were revised has `drifting`; DESIGN.md: map classes by name, never by position).
+struct RowClasses {
+    std::vector<std::int8_t> code;
+    std::map<int, std::string> name;  // enum value -> class name
+};
+RowClasses row_classes(hid_t f, std::int64_t N) {
+    RowClasses c;
+    if (!io::exists(f, "samples/orbit")) return c;
+    Handle ds = io::open_dataset(f, "samples/orbit");
+    Handle type(H5Dget_type(ds), Handle::Kind::Datatype, "H5Dget_type", f, "samples/orbit");
+    if (H5Tget_class(type) != H5T_ENUM || H5Tget_size(type) != 1) return c;
+    const int members = H5Tget_nmembers(type);
+    for (int k = 0; k < members; ++k) {
+        std::int8_t value = 0;
+        char* name = H5Tget_member_name(type, static_cast<unsigned>(k));
+        if (name && H5Tget_member_value(type, static_cast<unsigned>(k), &value) >= 0) c.name[value] = name;
+        H5free_memory(name);
+    }
+    c.code.resize(static_cast<std::size_t>(N));
+    if (N > 0) io::read_rows(ds, type, 0, N, c.code.data());
+    return c;
+}
+
+// The class-conditional mean and std of scalar `name` recomputed from its rows in SI (`si`), over
+// the rows that count, for every class /summary/conditional has (issue 15: conditional means in SI).
+void conditional_in_si(Summary& s, const std::string& name, const std::vector<double>& si, const std::vector<char>& counts,
+                       const RowClasses& rc) {
+    if (rc.code.size() != si.size()) return;
+    for (auto& c : s.conditional) {
+        if (c.output != name) continue;
+        std::vector<double> v;
+        for (std::size_t i = 0; i < si.size(); ++i) {
+            const auto it = rc.name.find(rc.code[i]);
+            if (counts[i] && it != rc.name.end() && it->second == c.cls) v.push_back(si[i]);
+        }
+        const uq::Moments m = uq::moments(v);
+        c.mean = m.count > 0 ? m.mean : NAN;
+        c.std = m.stddev();
+        c.n = static_cast<std::int64_t>(m.count);
+        c.unit = model::result_unit(name, {}).unit;
+    }
 }
 
 // --units physical (issue 7). A scene's uncertain inputs may enter the scales (Omega → f0 → t*,
@@ -373,6 +424,12 @@ void to_physical_units(Summary& s) {
             for (double& q : x.quantiles) q *= u.factor;
             x.unit = u.unit;
             x.conversion = u.unit == "1" ? "none" : "nominal";
+            for (auto& c : s.conditional)
+                if (c.output == x.name && u.unit != "1") {
+                    c.mean *= u.factor;
+                    c.std *= u.factor;
+                    c.unit = u.unit;
+                }
         }
         return;
     }
@@ -406,6 +463,7 @@ void to_physical_units(Summary& s) {
             }
         }
     }
+    const RowClasses classes = row_classes(f, N);
     for (auto& x : s.scalars) {
         const model::UnitScale u = model::result_unit(x.name, *s.scales);
         if (!u.known) continue;
@@ -416,17 +474,10 @@ void to_physical_units(Summary& s) {
         }
         x.conversion = "per_sample";
         // One column of converted values of the rows that count (as the post-pass holds one).
-        std::vector<double> v, buf(static_cast<std::size_t>(B));
-        Handle ds = io::open_dataset(f, "samples/" + x.name);
-        for (std::int64_t r = 0; r < N; r += B) {
-            const std::int64_t n = std::min(B, N - r);
-            io::read_rows(ds, H5T_NATIVE_DOUBLE, r, n, buf.data());
-            const std::vector<model::Scales> sc = io::sample_scales_h5(f, *scene, r, n);
-            for (std::int64_t j = 0; j < n; ++j)
-                if (counts[static_cast<std::size_t>(r + j)])
-                    v.push_back(buf[static_cast<std::size_t>(j)] *
-                                model::result_unit(x.name, sc[static_cast<std::size_t>(j)]).factor);
-        }
+        const std::vector<double> all = ensemble::scalar_si_column(f, *scene, x.name, N);
+        std::vector<double> v;
+        for (std::int64_t i = 0; i < N; ++i)
+            if (counts[static_cast<std::size_t>(i)]) v.push_back(all[static_cast<std::size_t>(i)]);
         const uq::Moments m = uq::moments(v);
         x.n_valid = static_cast<std::int64_t>(m.count);
         x.mean = m.count > 0 ? m.mean : NAN;
@@ -437,6 +488,28 @@ void to_physical_units(Summary& s) {
         const std::vector<double> sorted = uq::sorted_without_nan(v);
         if (sorted.empty()) x.quantiles.assign(x.levels.size(), NAN);
         else if (!x.levels.empty()) x.quantiles = uq::quantiles_sorted(sorted, x.levels);
+        conditional_in_si(s, x.name, all, counts, classes);
+    }
+}
+
+// A result file of a scene with [physical]: its root scales, or (a run killed before its final
+// phase) a scene that has the table.
+bool is_physical(const Summary& s);
+bool is_physical_file(const std::string& path) {
+    io::require_hdf5_file(path);
+    Handle f = io::open_file(path, false);
+    Summary s;
+    s.file = path;
+    s.scales = io::read_scales_h5(f);
+    if (io::has_attr(f, "scene")) s.scene = io::read_attr_string(f, "scene");
+    return is_physical(s);
+}
+bool is_physical(const Summary& s) {
+    if (s.scales) return true;
+    try {
+        return io::parse_scene(s.scene, s.file + ":scene").physical.has_value();
+    } catch (const ConfigError&) {
+        return false;
     }
     const PerSample rows{*scene, counts};
     survival_in_seconds(s, f, &rows, level);
@@ -609,10 +682,15 @@ void print_tables(const Summary& s) {
     if (!s.exceed.empty()) {
         fmt::print("{:<28} {:>8} {:>8} {:>12} {:>27}\n", "exceedance (outputs.exceed)", "exceed", "of n", "probability",
                    "95% CI (Wilson)");
-        for (const auto& x : s.exceed)
+        bool dimensionless = false;
+        for (const auto& x : s.exceed) {
+            dimensionless = dimensionless || x.unit.empty();
             fmt::print("{:<28} {:>8} {:>8} {:>12} {:>27}\n", "P(" + x.output + " > " + x.limit + ")", x.exceed, x.n,
                        num(x.probability), "[" + num(x.lo) + ", " + num(x.hi) + "]");
-        if (s.physical_units) fmt::print("(limits and this table in the scene's dimensionless units)\n");
+        }
+        // A limit with a unit was compared with each sample's value in SI by the run (issue 15).
+        if (s.scales && dimensionless)
+            fmt::print("(a limit without a unit is in the scene's dimensionless units; write e.g. \"12 K\" for SI)\n");
         fmt::print("\n");
     }
     if (!s.conditional.empty()) {
@@ -627,6 +705,10 @@ void print_tables(const Summary& s) {
         };
         std::string head = fmt::format("{:<16}", "mean given class");
         std::string counts = fmt::format("{:<16}", "  n");
+        if (s.physical_units) {
+            head += fmt::format(" {:<6}", "unit");
+            counts += fmt::format(" {:<6}", "");
+        }
         for (const auto& k : cls) {
             head += fmt::format(" {:>14}", k);
             std::int64_t n = 0;
@@ -637,13 +719,13 @@ void print_tables(const Summary& s) {
         fmt::print("{}\n{}\n", head, counts);
         for (const auto& x : s.scalars) {
             std::string line = fmt::format("{:<16}", x.name);
+            if (s.physical_units) line += fmt::format(" {:<6}", x.unit.empty() ? "1" : x.unit);
             for (const auto& k : cls) {
                 const auto* c = find(k, x.name);
                 line += fmt::format(" {:>14}", c ? num(c->mean) : std::string("-"));
             }
             fmt::print("{}\n", line);
         }
-        if (s.physical_units) fmt::print("(conditional means in the scene's dimensionless units)\n");
         fmt::print("\n");
     }
     for (const auto& z : s.sens) {
@@ -795,7 +877,8 @@ void print_json(const Summary& s) {
     if (!s.exceed.empty()) {
         w.key("exceed").begin_array();
         for (const auto& x : s.exceed) {
-            w.begin_object().field("output", x.output).field("limit", std::stod(x.limit)).field("exceed", x.exceed);
+            w.begin_object().field("output", x.output).field("limit", x.value).field("exceed", x.exceed);
+            w.field("unit", x.unit.empty() ? "dimensionless" : x.unit).field("limit_text", x.limit);
             w.field("n", x.n).field("probability", x.probability);
             w.key("ci").begin_array().value(x.lo).value(x.hi).end_array().end_object();
         }
@@ -809,7 +892,11 @@ void print_json(const Summary& s) {
             done.push_back(c.cls);
             w.key(c.cls).begin_object();
             for (const auto& d : s.conditional)
-                if (d.cls == c.cls) w.key(d.output).begin_object().field("mean", d.mean).field("std", d.std).field("n", d.n).end_object();
+                if (d.cls == c.cls) {
+                    w.key(d.output).begin_object().field("mean", d.mean).field("std", d.std).field("n", d.n);
+                    if (s.physical_units) w.field("unit", d.unit.empty() ? "1" : d.unit);
+                    w.end_object();
+                }
             w.end_object();
         }
         w.end_object();
@@ -856,22 +943,23 @@ void print_json(const Summary& s) {
 tribomc::cli::Registrar reg(40, [](CLI::App& app) {
     auto path = std::make_shared<std::string>();
     auto json = std::make_shared<bool>(false);
-    auto units = std::make_shared<std::string>("dimensionless");
+    auto units = std::make_shared<std::string>("auto");
     auto top = std::make_shared<std::vector<std::string>>();
     CLI::App* sub = app.add_subcommand("summary", "Print the statistics and rankings stored in a result file");
     sub->add_option("FILE", *path, "Result file of tribomc run (HDF5)")->required();
     sub->add_flag("--json", *json, "One JSON object on stdout instead of tables");
     sub->add_option("--units", *units,
-                    "dimensionless (default) or physical: pressure in Pa, temperature rise in K, wear in m, time in s "
-                    "(a scene with [physical])")
-        ->check(CLI::IsMember({"dimensionless", "physical"}));
+                    "physical: pressure in Pa, temperature rise in K, wear in m, time in s (the default for a scene with "
+                    "[physical]), or dimensionless (the default otherwise)")
+        ->check(CLI::IsMember({"auto", "dimensionless", "physical"}));
     sub->add_option("--top", *top,
                     "OUTPUT [N]: only the N samples (default 10) with the largest OUTPUT, with their inputs; indices "
                     "0-based as solve --sample takes them")
         ->expected(1, 2);
     sub->callback([path, json, units, top] {
         if (!top->empty()) {
-            tribomc::cli::print_top(*path, *top, *json, *units == "physical");
+            const bool physical = *units == "physical" || (*units == "auto" && is_physical_file(*path));
+            tribomc::cli::print_top(*path, *top, *json, physical);
             tribomc::cli::set_exit_code(tribomc::cli::kOk);
             return;
         }
@@ -881,7 +969,7 @@ tribomc::cli::Registrar reg(40, [](CLI::App& app) {
         } catch (const tribomc::io::H5Error& e) {  // a damaged or foreign HDF5 file is bad input
             throw tribomc::ConfigError("FILE", *path, "a result file of tribomc run", e.what());
         }
-        if (*units == "physical") to_physical_units(s);
+        if (*units == "physical" || (*units == "auto" && is_physical(s))) to_physical_units(s);
         if (*json) print_json(s);
         else print_tables(s);
         tribomc::cli::set_exit_code(tribomc::cli::kOk);

@@ -8,15 +8,28 @@
 #include "tribomc/ensemble/motion_summary.hpp"
 #include "tribomc/ensemble/sampler.hpp"
 #include "tribomc/ensemble/sensitivity_pass.hpp"
+#include "tribomc/ensemble/si_values.hpp"
 #include "tribomc/ensemble/target.hpp"
 #include "tribomc/io/scene.hpp"
 #include "tribomc/model/errors.hpp"
+#include "tribomc/model/physical.hpp"
 #include "tribomc/uq/stats.hpp"
 
 namespace tribomc::ensemble {
 
 namespace {
 constexpr std::int64_t kRowBlock = 1 << 16;  // rows per read of a 1-D column
+
+// The values of scalar `name` in SI of the rows with status 0 (the rows /summary counts), each
+// with its own scales (si_values.hpp).
+std::vector<double> counted_si_values(hid_t f, const std::string& name, const std::vector<std::int8_t>& status) {
+    const io::Scene scene = io::parse_scene(io::read_attr_string(f, "scene"), "the result file's scene attribute");
+    const std::vector<double> all = scalar_si_column(f, scene, name, static_cast<std::int64_t>(status.size()));
+    std::vector<double> v;
+    for (std::size_t i = 0; i < all.size(); ++i)
+        if (status[i] == 0) v.push_back(all[i]);
+    return v;
+}
 
 }  // namespace
 
@@ -102,15 +115,18 @@ std::vector<SummaryEntry> postpass(hid_t f, const Layout& L, const std::vector<i
             out.push_back(SummaryEntry::ints(base + "histogram_counts", h.counts));
         }
         const auto it = o.exceed.find(name);
-        if (it != o.exceed.end()) {
-            for (double t : it->second) {
-                if (sorted.empty()) break;
-                const uq::Exceedance x = uq::exceedance(sorted, t, o.level);
-                const std::string eb = base + "exceed/" + format_number(t) + "/";
+        if (it != o.exceed.end() && !sorted.empty()) {
+            std::vector<double> si;  // the counted rows' values in SI, for limits with a unit
+            for (const solver::ExceedLimit& lim : it->second) {
+                if (lim.physical() && si.empty()) si = counted_si_values(f, name, status);
+                const uq::Exceedance x = uq::exceedance(lim.physical() ? si : sorted, lim.value, o.level);
+                const std::string eb = base + "exceed/" + lim.text + "/";
                 out.push_back(SummaryEntry::doubles(eb + "probability", {x.probability}, {0}));
                 out.push_back(SummaryEntry::doubles(eb + "ci", {x.ci.lo, x.ci.hi}));
                 out.push_back(SummaryEntry::ints(eb + "n", {x.n}));
                 out.push_back(SummaryEntry::ints(eb + "exceed", {x.exceed}));
+                out.push_back(SummaryEntry::doubles(eb + "limit", {lim.value}, {0}));
+                if (lim.physical()) out.push_back(SummaryEntry::strings(eb + "unit", {model::result_unit(name, {}).unit}));
             }
         }
     }

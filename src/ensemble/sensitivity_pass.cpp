@@ -8,7 +8,9 @@
 #include <stdexcept>
 
 #include "tribomc/ensemble/sampler.hpp"
+#include "tribomc/ensemble/si_values.hpp"
 #include "tribomc/ensemble/target.hpp"
+#include "tribomc/io/exceed.hpp"
 #include "tribomc/model/errors.hpp"
 #include "tribomc/solver/result.hpp"
 #include "tribomc/uq/sensitivity.hpp"
@@ -60,9 +62,15 @@ std::vector<double> read_inputs(hid_t f, const Layout& L) {
 
 constexpr int kFailed = static_cast<int>(solver::OrbitClass::failed);
 
-/// The output column of an item: a scalar (NaN where status ≠ 0) or a class indicator.
-std::vector<double> output_column(hid_t f, const Layout& L, const std::string& output,
+/// The output column of an item: a scalar (NaN where status ≠ 0), a class indicator, or the
+/// indicator of an exceedance "SCALAR > LIMIT" (a limit with a unit: the rows' values in SI).
+std::vector<double> output_column(hid_t f, const Layout& L, const io::Scene& scene, const std::string& output,
                                   const std::vector<std::int8_t>& status, const std::vector<std::int8_t>* orbit) {
+    if (const auto e = io::parse_exceed_output(scene, output, "sensitivity.outputs")) {
+        const std::vector<double> v = e->limit.physical() ? scalar_si_column(f, scene, e->scalar, L.n)
+                                                          : read_double_column(f, "samples/" + e->scalar, L.n);
+        return exceed_indicator(v, status, e->limit);
+    }
     const bool is_class = output.rfind("orbit:", 0) == 0;
     if (is_class && !orbit) throw std::invalid_argument("analysis_pass: unknown output " + output);
     return output_values(output, status, is_class ? std::span<const std::int8_t>(*orbit) : std::span<const std::int8_t>(),
@@ -342,7 +350,7 @@ std::vector<SummaryEntry> analysis_pass(hid_t f, const Layout& L, const io::Scen
     const std::vector<double>& Xs = Xv.empty() ? X : Xv;
     for (const AnalysisItem& it : items) {
         if (it.kind == AnalysisItem::Kind::Sensitivity) {
-            const std::vector<double> y = output_column(f, Lr, it.output, status, orbit.empty() ? nullptr : &orbit);
+            const std::vector<double> y = output_column(f, Lr, scene, it.output, status, orbit.empty() ? nullptr : &orbit);
             auto e = sensitivity_entries(it.output, names, design, scene.sensitivity, Xs, y);
             out.insert(out.end(), std::make_move_iterator(e.begin()), std::make_move_iterator(e.end()));
         } else if (it.kind == AnalysisItem::Kind::Regime) {

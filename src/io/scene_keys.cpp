@@ -11,6 +11,7 @@
 
 #include "scene_keys.hpp"
 #include "toml_util.hpp"
+#include "tribomc/io/exceed.hpp"
 #include "tribomc/model/errors.hpp"
 #include "tribomc/model/ranges.hpp"
 #include "tribomc/solver/result.hpp"
@@ -467,23 +468,41 @@ const std::vector<Key<OutputOptions>>& outputs_keys() {
         Key<O> exceed;
         exceed.name = "exceed";
         exceed.type = "table";
-        exceed.allowed = "{ SCALAR = number or [numbers] }, SCALAR one of the scalar outputs (p_max, theta_max, ...)";
-        exceed.doc = "exceedance levels per scalar output: P(scalar > level) is estimated with a CI";
+        exceed.allowed = "{ SCALAR = limit or [limits] }, SCALAR one of the scalar outputs (p_max, theta_max, ...); a limit "
+                         "is a number (dimensionless) or, with [physical], \"NUMBER UNIT\" (\"12 K\", \"6 MPa\", \"0.1 um\")";
+        exceed.doc = "exceedance limits per scalar output: P(scalar > limit) is estimated with a CI (limits with a unit: "
+                     "each sample's value in SI)";
         exceed.read = [](O& o, const toml::node& n, const std::string& path, const Scene& s) {
-            const auto& t = read_table(n, path, "{ theta_max = 1.5, p_max = [1.1, 1.2] }");
-            const auto names = output_names(s.problem.params.kind);
-            check_known(t, path, names);
+            const auto& t = read_table(n, path, "{ theta_max = 1.5, p_max = [1.1, 1.2] } or { theta_max = \"12 K\" }");
+            check_known(t, path, output_names(s.problem.params.kind));
             o.exceed.clear();
             for (auto&& [k, v] : t) {
-                const std::string p = path + "." + std::string(k.str());
-                o.exceed[std::string(k.str())] =
-                    v.is_array() ? read_reals(v, p, any_finite(), "finite levels", 1, 1000)
-                                 : std::vector<double>{read_real(v, p, any_finite(), "a finite level or a list of them")};
+                const std::string name(k.str());
+                const std::string p = path + "." + name;
+                auto one = [&](const toml::node& x, const std::string& at) {
+                    if (const auto* str = x.as_string()) return physical_limit(s, name, str->get(), at);
+                    return dimensionless_limit(read_real(x, at, any_finite(), "a finite number or \"NUMBER UNIT\""));
+                };
+                auto& limits = o.exceed[name];
+                if (const auto* a = v.as_array()) {
+                    if (a->empty() || a->size() > 1000)
+                        throw ConfigError(p, value_text(v), "1 to 1000 limits", fmt::format("{} entries", a->size()));
+                    for (std::size_t i = 0; i < a->size(); ++i) limits.push_back(one(*a->get(i), fmt::format("{}[{}]", p, i)));
+                } else {
+                    limits.push_back(one(v, p));
+                }
             }
         };
         exceed.write = [](const O& o, toml::table& out) {
             toml::table t;
-            for (const auto& [name, levels] : o.exceed) t.insert_or_assign(name, real_array(levels));
+            for (const auto& [name, limits] : o.exceed) {
+                toml::array a;
+                for (const auto& l : limits) {
+                    if (l.physical()) a.push_back(l.text);
+                    else a.push_back(l.value);
+                }
+                t.insert_or_assign(name, std::move(a));
+            }
             out.insert_or_assign("exceed", std::move(t));
         };
         v.push_back(std::move(exceed));
@@ -711,11 +730,24 @@ const std::vector<Key<uq::SensitivitySpec>>& sensitivity_keys() {
         Key<S> outputs;
         outputs.name = "outputs";
         outputs.type = "array of strings";
-        outputs.allowed = "scalar outputs (p_max, ...; y for test models) or orbit:CLASS";
+        outputs.allowed = "scalar outputs (p_max, ...; y for test models), orbit:CLASS, or \"SCALAR > LIMIT\" (the "
+                          "indicator of an exceedance; LIMIT a number or, with [physical], \"12 K\", \"6 MPa\", ...)";
         outputs.doc = "outputs to compute sensitivities for (empty: every scalar output)";
         outputs.read = [](S& o, const toml::node& n, const std::string& path, const Scene& s) {
+            // "theta_max > 12 K" entries are parsed (and normalised) here, the others are names.
             const auto names = target_output_names(s.problem.params.kind);
-            o.outputs = read_names(n, path, names, 0, names.size());
+            const toml::array* a = n.as_array();
+            o.outputs.clear();
+            for (std::size_t i = 0; i < (a ? a->size() : 1); ++i) {
+                const toml::node& x = a ? *a->get(i) : n;
+                const std::string p = a ? fmt::format("{}[{}]", path, i) : path;
+                const auto* str = x.as_string();
+                std::optional<ExceedOutput> e = str ? parse_exceed_output(s, str->get(), p) : std::nullopt;
+                std::string name = e ? e->name() : read_name(x, p, names);
+                if (std::find(o.outputs.begin(), o.outputs.end(), name) != o.outputs.end())
+                    throw ConfigError(p, value_text(x), "distinct outputs", "listed twice");
+                o.outputs.push_back(std::move(name));
+            }
         };
         outputs.write = [](const S& o, toml::table& out) { out.insert_or_assign("outputs", string_array(o.outputs)); };
         return std::vector<Key<S>>{

@@ -21,6 +21,7 @@
 #include <vector>
 
 #include "tribomc/ensemble/result_file.hpp"
+#include "tribomc/solver/options.hpp"
 
 namespace tribomc::ensemble {
 
@@ -48,7 +49,9 @@ std::vector<double> read_double_column(hid_t file, const std::string& path, std:
 
 struct PostpassOptions {
     std::vector<double> quantile_levels;                 // default: uq::default_quantile_levels()
-    std::map<std::string, std::vector<double>> exceed;   // scalar → thresholds (outputs.exceed)
+    /// scalar → limits (outputs.exceed). A limit with a unit is compared with each row's value in SI
+    /// (si_values.hpp; the scene comes from the file's `scene` attribute).
+    std::map<std::string, std::vector<solver::ExceedLimit>> exceed;
     double level = 0.95;                                 // CI level (sensitivity.level)
     std::int64_t block_bytes = 32 << 20;                 // largest series block read at once
     /// Rows that count for /summary (empty: all); ok rows only in any case.

@@ -88,6 +88,16 @@ struct ClassifyOptions {
     int timeline = 10;
 };
 
+/// One limit of outputs.exceed (docs/scenes.md "[outputs]"): a dimensionless number, or in a scene
+/// with [physical] a quantity with a unit ("12 K", "6 MPa", "0.1 um"), which is compared with each
+/// sample's value in SI (the sample's own scales).
+struct ExceedLimit {
+    double value = 0.0;  // dimensionless, or in the scalar's SI base unit (K, Pa, m, s) when `unit` is set
+    std::string unit;    // "" for a dimensionless limit, else the unit as written ("MPa")
+    std::string text;    // as written, normalised: "1.5", "12 K", "6 MPa" (the /summary/<scalar>/exceed/ group name)
+    bool physical() const { return !unit.empty(); }
+};
+
 struct OutputOptions {
     /// Output grid for series: explicit times, or a uniform grid start..stop with `points` points.
     std::vector<double> times;
@@ -97,8 +107,8 @@ struct OutputOptions {
     std::vector<std::string> series;
     /// Store per-sample event logs in ensemble files.
     bool events = false;
-    /// Exceedance levels per scalar (outputs.exceed = { theta_max = 1.5 }).
-    std::map<std::string, std::vector<double>> exceed;
+    /// Exceedance limits per scalar (outputs.exceed = { theta_max = 1.5 } or { theta_max = "12 K" }).
+    std::map<std::string, std::vector<ExceedLimit>> exceed;
 
     /// The output grid (times, or the uniform grid), sorted; empty when none is requested.
     std::vector<double> grid() const;
