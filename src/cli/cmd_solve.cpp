@@ -104,6 +104,11 @@ std::vector<std::string> timeline_names(const solver::Orbit& o) {
     return n;
 }
 
+std::vector<double> scaled(std::vector<double> v, double factor) {
+    for (double& x : v) x *= factor;
+    return v;
+}
+
 // `phys`: the trajectory's physical values (a scene with [physical]: its nominal ones, or a
 // replayed sample's own), else nullptr. Adds `physical`, `scales`, `units` as `check --json` has
 // them (null without [physical]) and `scalars_physical` ({name: {value, unit}}: each scalar times
@@ -118,9 +123,11 @@ void write_result_json(io::JsonWriter& w, const solver::Problem& pr, const solve
     io::write_physical_json(w, phys);
     w.field("status", r.ok() ? "ok" : "failed");
     w.field("reason", r.reason);
+    const std::optional<model::Scales> sc = phys ? std::optional(model::scales(*phys)) : std::nullopt;
     w.key("events").begin_array();
     for (const auto& e : r.events) {
         w.begin_object().field("tau", e.tau).field("kind", solver::to_string(e.kind));
+        if (sc) w.field("t", sc->time_s(e.tau));  // [s], physical scenes (issue 15)
         if (e.stop != 0) w.field("stop", e.stop);
         if (std::isfinite(e.v_before)) w.field("v_before", e.v_before);
         if (std::isfinite(e.v_after)) w.field("v_after", e.v_after);
@@ -144,12 +151,24 @@ void write_result_json(io::JsonWriter& w, const solver::Problem& pr, const solve
     for (int i = 0; i < solver::kScalarCount; ++i)
         w.field(solver::scalar_names()[static_cast<std::size_t>(i)], solver::get_scalar(r.scalars, i));
     w.end_object();
-    if (phys) {
-        const model::Scales sc = model::scales(*phys);
+    if (sc) {
+        w.key("series_physical").begin_object();  // the series in SI: t [s], p [Pa], theta [K], ...
+        w.field("t", scaled(r.series.tau, sc->t_star));
+        std::vector<std::pair<std::string, std::string>> units = {{"t", "s"}};
+        for (const char* n : {"phi", "v", "p", "theta", "wear"}) {
+            const auto* s = r.series.get(n);
+            if (!s || s->empty()) continue;
+            const model::UnitScale u = model::result_unit(n, *sc);
+            w.field(n, scaled(*s, u.factor));
+            units.emplace_back(n, u.unit);
+        }
+        w.key("units").begin_object();
+        for (const auto& [n, u] : units) w.field(n, u);
+        w.end_object().end_object();
         w.key("scalars_physical").begin_object();
         for (int i = 0; i < solver::kScalarCount; ++i) {
             const std::string name = solver::scalar_names()[static_cast<std::size_t>(i)];
-            const model::UnitScale u = model::result_unit(name, sc);
+            const model::UnitScale u = model::result_unit(name, *sc);
             if (!u.known) continue;
             w.key(name).begin_object().field("value", solver::get_scalar(r.scalars, i) * u.factor).field("unit", u.unit);
             w.end_object();
@@ -175,16 +194,22 @@ std::size_t parse_events(const std::string& t) {
     return static_cast<std::size_t>(v);
 }
 
-void print_human(const solver::Problem& pr, const solver::SampleResult& r, const std::string& origin, std::size_t show) {
+// The human-readable trajectory. `phys` (a scene with [physical]): times also in s, event
+// velocities in rad/s and the scalars with their SI values and units (issue 15).
+void print_human(const solver::Problem& pr, const solver::SampleResult& r, const std::string& origin, std::size_t show,
+                 const model::Physical* phys) {
     const auto& m = pr.params;
-    std::printf("# %s: one trajectory over tau in [0, %g]\n", origin.c_str(), pr.solver.horizon);
-    std::printf("params: eps=%g omega1=%g omega0_sq=%g eta0=%g k=%g gamma1=%g kw=%g Bi=%g omega_t=%g x0=%g v0=%g h_U=%s\n",
+    const std::optional<model::Scales> sc = phys ? std::optional(model::scales(*phys)) : std::nullopt;
+    std::printf("# %s: one trajectory over tau in [0, %g]", origin.c_str(), pr.solver.horizon);
+    if (sc) std::printf(", t in [0, %.6g] s (t_star = %.6g s)", sc->time_s(pr.solver.horizon), sc->t_star);
+    std::printf("\nparams: eps=%g omega1=%g omega0_sq=%g eta0=%g k=%g gamma1=%g kw=%g Bi=%g omega_t=%g x0=%g v0=%g h_U=%s\n",
                 m.eps, m.omega1, m.omega0_sq, m.eta0, m.k, m.gamma1, m.kw, m.Bi, m.omega_t, m.x0, m.v0,
                 m.h_U.describe().c_str());
     std::printf("effects: %s\n", pr.effects.describe().c_str());
     std::printf("status: %s%s%s\n", r.ok() ? "ok" : "failed", r.reason.empty() ? "" : " — ", r.reason.c_str());
     std::printf("orbit: %s, %s", solver::to_string(r.orbit.cls), r.orbit.settled ? "settled" : "not settled");
     if (std::isfinite(r.orbit.period)) std::printf(", period %.10g", r.orbit.period);
+    if (sc && std::isfinite(r.orbit.period)) std::printf(" (%.6g s)", sc->time_s(r.orbit.period));
     if (std::isfinite(r.orbit.cycle_drift)) std::printf(", cycle drift %.3g per cycle", r.orbit.cycle_drift);
     std::printf(", pattern \"%s\"\n", r.orbit.pattern.c_str());
     std::string tl;
@@ -192,20 +217,39 @@ void print_human(const solver::Problem& pr, const solver::SampleResult& r, const
     std::printf("timeline (%zu windows of %g): %s\n", r.orbit.timeline.size(),
                 r.orbit.timeline.empty() ? 0.0 : pr.solver.horizon / static_cast<double>(r.orbit.timeline.size()), tl.c_str());
     const bool cut = r.events.size() > 2 * show;
-    std::printf("events (%zu%s):\n  %-22s %-16s %4s %20s %20s\n", r.events.size(),
-                cut ? (", the first and last " + std::to_string(show) + "; --events all prints every one").c_str() : "",
-                "tau", "kind", "stop", "v_before", "v_after");
+    const std::string how = cut ? ", the first and last " + std::to_string(show) + "; --events all prints every one" : "";
+    const double vf = sc ? sc->angular_velocity_rad_s(1.0) : 1.0;
+    if (sc)
+        std::printf("events (%zu%s):\n  %-22s %-14s %-16s %4s %20s %20s\n", r.events.size(), how.c_str(), "tau", "t [s]",
+                    "kind", "stop", "v_before [rad/s]", "v_after [rad/s]");
+    else
+        std::printf("events (%zu%s):\n  %-22s %-16s %4s %20s %20s\n", r.events.size(), how.c_str(), "tau", "kind", "stop",
+                    "v_before", "v_after");
     for (std::size_t i = 0; i < r.events.size(); ++i) {
         if (i == show && cut) {
             std::printf("  ... %zu more (--events all prints them, --json too) ...\n", r.events.size() - 2 * show);
             i = r.events.size() - show;
         }
         const auto& e = r.events[i];
-        std::printf("  %-22.15g %-16s %4d %20.12g %20.12g\n", e.tau, solver::to_string(e.kind), e.stop, e.v_before, e.v_after);
+        if (sc)
+            std::printf("  %-22.15g %-14.8g %-16s %4d %20.12g %20.12g\n", e.tau, sc->time_s(e.tau), solver::to_string(e.kind),
+                        e.stop, e.v_before * vf, e.v_after * vf);
+        else
+            std::printf("  %-22.15g %-16s %4d %20.12g %20.12g\n", e.tau, solver::to_string(e.kind), e.stop, e.v_before,
+                        e.v_after);
     }
     std::printf("scalars:\n");
-    for (int i = 0; i < solver::kScalarCount; ++i)
-        std::printf("  %-15s %.12g\n", solver::scalar_names()[static_cast<std::size_t>(i)], solver::get_scalar(r.scalars, i));
+    if (sc) std::printf("  %-15s %-18s %-14s %s\n", "", "dimensionless", "SI", "unit");
+    for (int i = 0; i < solver::kScalarCount; ++i) {
+        const std::string name = solver::scalar_names()[static_cast<std::size_t>(i)];
+        const double x = solver::get_scalar(r.scalars, i);
+        if (!sc) {
+            std::printf("  %-15s %.12g\n", name.c_str(), x);
+            continue;
+        }
+        const model::UnitScale u = model::result_unit(name, *sc);
+        std::printf("  %-15s %-18.12g %-14.6g %s\n", name.c_str(), x, x * u.factor, u.unit.c_str());
+    }
     std::printf("work: steps %ld, rejected %ld, events %ld, evaluations %ld, modes %d, wall %.3g s\n", r.work.steps,
                 r.work.rejected_steps, r.work.events, r.work.rhs_evals, r.work.modes, r.work.wall_seconds);
     if (!std::isnan(g_warm_wall)) std::printf("work: warm solve (median of the repeats after the first) %.3g s\n", g_warm_wall);
@@ -392,7 +436,7 @@ void run_solve(const SolveArgs& a) {
         write_result_json(w, pr, r, phys ? &*phys : nullptr);
         std::printf("%s\n", w.str().c_str());
     } else {
-        print_human(pr, r, origin, parse_events(a.events));
+        print_human(pr, r, origin, parse_events(a.events), phys ? &*phys : nullptr);
     }
     if (!a.out.empty()) write_h5(a.out, sc, r);
     std::fflush(stdout);

@@ -13,6 +13,8 @@
 #include "toml_util.hpp"
 #include "tribomc/io/exceed.hpp"
 #include "tribomc/model/errors.hpp"
+#include "tribomc/model/physical.hpp"
+#include "tribomc/model/units.hpp"
 #include "tribomc/model/ranges.hpp"
 #include "tribomc/solver/result.hpp"
 
@@ -97,6 +99,48 @@ Key<T> choice_key(std::string name, F field, std::vector<std::pair<std::string, 
         for (const auto& c : choices)
             if (c.second == field(const_cast<T&>(t))) out.insert_or_assign(name, c.first);
     };
+    return k;
+}
+
+// A time in tau (a number) or, in a scene with [physical], in seconds ("0.5 s", "20 ms"; docs/scenes.md
+// "Units"), mapped to tau = t/t_star with the nominal t_star. Refused where t_star varies over the
+// samples (an uncertain input among physical::t_star_sources()): one time in seconds would be a
+// different tau for each sample, against the tau grids they share. The range applies in tau.
+double read_time(const toml::node& n, const std::string& path, const Scene& s, const Range& r, const std::string& allowed) {
+    const auto* str = n.as_string();
+    if (!str) return read_real(n, path, r, allowed);
+    const std::string shown = "\"" + str->get() + "\"";
+    const std::string with_time = allowed + " in tau, or a time \"NUMBER s|ms|us\" in a scene with [physical]";
+    model::Quantity q;
+    std::string why;
+    if (!model::parse_quantity(str->get(), q, why)) throw ConfigError(path, shown, with_time, why);
+    if (q.base != "s") throw ConfigError(path, shown, with_time, "a time needs s, ms or us, not " + q.unit);
+    if (!s.physical) throw ConfigError(path, shown, allowed + " in tau (a number)", "a time in seconds needs a scene with [physical]");
+    const double t_star = model::scales(*s.physical).t_star;
+    std::vector<std::string> varying;
+    for (const auto& k : model::t_star_sources())
+        if (s.is_uncertain(k)) varying.push_back(k);
+    if (!varying.empty())
+        throw ConfigError(path, shown,
+                          fmt::format("{} in tau, e.g. {:.6g} ({} at the nominal t_star = {:.6g} s)", allowed,
+                                      q.si / t_star, q.text(), t_star),
+                          fmt::format("t_star varies over the samples with the uncertain {} {}, so one time in seconds "
+                                      "would be a different tau for each sample",
+                                      varying.size() == 1 ? "input" : "inputs", join(varying)));
+    const double tau = q.si / t_star;
+    if (!r.contains(tau))
+        throw ConfigError(path, shown, with_time, fmt::format("is tau = {:.6g}, out of range", tau));
+    return tau;
+}
+
+template <class T, class F>
+Key<T> time_key(std::string name, F field, Range r, std::string doc, std::string allowed = "") {
+    Key<T> k = real_key<T>(std::move(name), field, r, std::move(doc), allowed);
+    k.type = "float or string";
+    k.read = [field, r, bare = k.allowed](T& t, const toml::node& n, const std::string& path, const Scene& s) {
+        field(t) = read_time(n, path, s, r, bare);
+    };
+    k.allowed += " (tau), or a time \"NUMBER s|ms|us\" with [physical]";
     return k;
 }
 
@@ -328,8 +372,8 @@ const std::vector<Key<SolverOptions>>& solver_keys() {
     using solver::HeatTail;
     using solver::MechanicsPath;
     static const std::vector<Key<S>> keys = {
-        real_key<S>("horizon", [](S& o) -> double& { return o.horizon; }, Range{0.0, 1e9, true, false},
-                    "end of the time horizon tau_end"),
+        time_key<S>("horizon", [](S& o) -> double& { return o.horizon; }, Range{0.0, 1e9, true, false},
+                    "end of the time horizon tau_end (a time in seconds: mapped with the nominal t_star)"),
         choice_key<S, MechanicsPath>("path", [](S& o) -> MechanicsPath& { return o.path; },
                                      {{"auto", MechanicsPath::Auto},
                                       {"closed_form", MechanicsPath::ClosedForm},
@@ -395,7 +439,7 @@ const std::vector<Key<SolverOptions>>& solver_keys() {
 const std::vector<Key<ClassifyOptions>>& classify_keys() {
     using C = ClassifyOptions;
     static const std::vector<Key<C>> keys = {
-        real_key<C>("window", [](C& o) -> double& { return o.window; }, ge(0.0),
+        time_key<C>("window", [](C& o) -> double& { return o.window; }, ge(0.0),
                     "settling window at the end of the horizon, in tau (0: 30 % of the horizon)",
                     "0 <= window <= solver.horizon"),
         real_key<C>("rtol", [](C& o) -> double& { return o.rtol; }, open(0.0, 1.0),
@@ -430,14 +474,15 @@ const std::vector<Key<OutputOptions>>& outputs_keys() {
         Key<O> grid;
         grid.name = "grid";
         grid.type = "table";
-        grid.allowed = "{ start >= 0, stop <= solver.horizon, points >= 1 }; defaults start = 0, stop = horizon, points = 101";
+        grid.allowed = "{ start >= 0, stop <= solver.horizon, points >= 1 }; defaults start = 0, stop = horizon, points = 101; "
+                       "start and stop in tau, or times \"NUMBER s|ms|us\" with [physical]";
         grid.doc = "uniform output grid of `points` times from start to stop";
         grid.default_text = "none";
         grid.read = [](O& o, const toml::node& n, const std::string& path, const Scene& s) {
             const auto& t = read_table(n, path, "{ start = .., stop = .., points = .. }");
             check_known(t, path, {"start", "stop", "points"});
-            o.grid_start = t.contains("start") ? read_real(*t.get("start"), path + ".start", ge(0.0), "start >= 0") : 0.0;
-            o.grid_stop = t.contains("stop") ? read_real(*t.get("stop"), path + ".stop", ge(0.0), "stop >= 0")
+            o.grid_start = t.contains("start") ? read_time(*t.get("start"), path + ".start", s, ge(0.0), "start >= 0") : 0.0;
+            o.grid_stop = t.contains("stop") ? read_time(*t.get("stop"), path + ".stop", s, ge(0.0), "stop >= 0")
                                              : s.problem.solver.horizon;
             o.grid_points = t.contains("points") ? static_cast<int>(read_int(*t.get("points"), path + ".points", 1,
                                                                               10'000'000, "1 <= points <= 10^7"))

@@ -310,9 +310,15 @@ std::vector<std::string> derived_params(const Physical& p) {
     return d;
 }
 
+const std::vector<std::string>& t_star_sources() {
+    // t* = √(B2·Δφ/(f0·2π·R1²·P*)) with f0 = F0 − κ·Ω·R1 and P* = E1·U0/((1 − 2ν1)(1 + ν1)·R1).
+    static const std::vector<std::string> k = {"B2", "Delta_phi", "R1", "F0", "kappa", "Omega", "E1", "nu1", "U0"};
+    return k;
+}
+
 std::vector<std::string> physical_sources(const std::string& m) {
     // t* (hence every time-scaled parameter) depends on B2, Delta_phi, f0 (F0, kappa, Omega, R1), P* (E1, nu1, U0, R1).
-    const std::vector<std::string> tstar = {"B2", "Delta_phi", "R1", "F0", "kappa", "Omega", "E1", "nu1", "U0"};
+    const std::vector<std::string>& tstar = t_star_sources();
     auto with = [&](std::vector<std::string> first, bool add_tstar = true) {
         if (add_tstar)
             for (const auto& s : tstar)

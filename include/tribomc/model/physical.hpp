@@ -157,6 +157,11 @@ std::vector<std::string> derived_params(const Physical& p);
 /// {"Omega", "Delta_phi", "B2", "R1", "F0", "kappa", "E1", "nu1", "U0"}; empty if none.
 std::vector<std::string> physical_sources(const std::string& model_name);
 
+/// The [physical] keys the time scale t* depends on (through f0 = F0 − κ·Ω·R1 and P*): B2,
+/// Delta_phi, R1, F0, kappa, Omega, E1, nu1, U0. A time given in seconds maps to one τ only when
+/// none of them is uncertain.
+const std::vector<std::string>& t_star_sources();
+
 /// Overwrite the derived parameters of `params` (derived_params()) with the values eq. 15 gives;
 /// the others (k, and γ1/Bi/ω̃/kw/x0/v0/h_U when their physical keys are absent) are kept.
 /// Validates first (throws ConfigError).
