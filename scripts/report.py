@@ -607,6 +607,8 @@ def tables(f):
               f"{int(attrs['n_samples'])} samples, seed {int(attrs['seed'])}, {int(attrs['n_ranks'])} ranks, "
               f"{float(attrs['wall_seconds']):.3g} s, complete = {int(attrs['complete'])}\n")
     if "run/scalars" in f:
+        if physical(f) is not None:
+            md.append("In the solver's dimensionless units (the same in SI below):\n")
         md.append("| scalar | n | mean | std | mean 95 % CI | q05 | median | q95 |")
         md.append("|---|---|---|---|---|---|---|---|")
         for s in strings(f["run/scalars"]):
@@ -645,6 +647,8 @@ def tables(f):
         md.append("")
     if "summary/orbit/counts" in f:
         md += motion_tables(f)
+    md += exceed_table(f)
+    md += conditional_table(f, ph)
     if "sensitivity" in f:
         md.append("### Sensitivity rankings (most influential first)\n")
         md.append("| output | ranked by | ranking |")
@@ -661,6 +665,51 @@ def tables(f):
             md.append(f"| {o} | {method} | " + ", ".join(parts) + " |")
         md.append("")
     return md
+
+
+def exceed_table(f):
+    """P(scalar > limit) of outputs.exceed (/summary/<scalar>/exceed/<limit>/): a limit with a unit
+    ("12 K") was compared with each sample's value in SI by the run (issue 15)."""
+    rows = []
+    for s in strings(f["run/scalars"]) if "run/scalars" in f else []:
+        g = f.get(f"summary/{s}/exceed")
+        for lim in (sorted(g) if g is not None else []):
+            e = g[lim]
+            unit = strings(e["unit"])[0] if "unit" in e else None
+            ci = e["ci"][()]
+            rows.append(f"| P({s} > {lim}) | {'SI' if unit else 'dimensionless'} | {int(e['exceed'][()][0])} | "
+                        f"{int(e['n'][()][0])} | {fmt(float(e['probability'][()]))} | [{fmt(ci[0])}, {fmt(ci[1])}] |")
+    if not rows:
+        return []
+    return ["| exceedance | limit in | exceed | of n | probability | 95 % Wilson CI |", "|---|---|---|---|---|---|"] + rows + [""]
+
+
+def conditional_table(f, ph):
+    """Means of the scalars given the orbit class (/summary/conditional), in SI for a physical file:
+    recomputed from /samples with each sample's own scales, classes read by the file's enum names."""
+    if "summary/conditional" not in f or "samples/orbit" not in f:
+        return []
+    classes = sorted(f["summary/conditional"])
+    if not classes:
+        return []
+    enum = h5py.check_enum_dtype(f["samples/orbit"].dtype) or {}
+    code = f["samples/orbit"][()]
+    rows = summary_rows(f)
+    md = ["| mean given class | unit | " + " | ".join(classes) + " |", "|---|---|" + "---|" * len(classes)]
+    for s in strings(f["run/scalars"]):
+        if s not in f[f"summary/conditional/{classes[0]}"]:
+            continue
+        unit, cells = "", []
+        for c in classes:
+            g = f[f"summary/conditional/{c}"].get(s)
+            mean = float(g["mean"][()]) if g is not None and "mean" in g else np.nan
+            if ph is not None and s in UNITS and c in enum:
+                fac, unit = ph.factor(s)
+                v = (f[f"samples/{s}"][()] * fac)[rows & (code == enum[c])]
+                mean = float(v.mean()) if v.size else np.nan
+            cells.append(fmt(mean))
+        md.append(f"| {s} | {unit or ('1' if ph is not None else '')} | " + " | ".join(cells) + " |")
+    return md + [""]
 
 
 def main():
