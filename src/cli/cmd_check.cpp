@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "tribomc/cli/command.hpp"
+#include "tribomc/io/cost_warning.hpp"
 #include "tribomc/io/json.hpp"
 #include "tribomc/io/scene.hpp"
 
@@ -22,6 +23,8 @@ struct CheckArgs {
 
 void run_check(const CheckArgs& a) {
     const tribomc::io::Scene s = tribomc::io::load_scene(a.scene, a.sets);
+    // Issue 15: a scene whose samples would meet > ~1e5 events each (stderr; check still passes).
+    if (const std::string w = tribomc::io::cost_warning(s); !w.empty()) std::fprintf(stderr, "%s\n", w.c_str());
     if (a.json) {
         tribomc::io::JsonWriter w(2);
         tribomc::io::write_scene_json(w, s);

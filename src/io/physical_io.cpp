@@ -14,6 +14,7 @@
 #include "tribomc/io/json.hpp"
 #include "tribomc/io/scene.hpp"
 #include "tribomc/model/errors.hpp"
+#include "tribomc/model/plausibility.hpp"
 #include "tribomc/uq/distributions.hpp"
 
 namespace tribomc::io {
@@ -39,6 +40,19 @@ toml::table h_U_table(const model::LoadHistory& h) {
     toml::table t;
     model_h_U_key().write(tmp, t);
     return t;
+}
+
+// The uncertain physical inputs' 0.1 % and 99.9 % quantiles (an unbounded lognormal K_w is
+// plausible when its bulk is) and physical.unchecked, for the plausibility checks.
+model::PlausibilityInputs plausibility_inputs(const Scene& s) {
+    model::PlausibilityInputs in;
+    in.unchecked = s.physical_unchecked;
+    for (const auto& d : s.uncertain)
+        if (model::is_physical_name(d.name)) {
+            const uq::Distribution dist(d);
+            in.quantiles[d.name] = {dist.quantile(0.001), dist.quantile(0.999)};
+        }
+    return in;
 }
 
 struct ScaleEntry {
@@ -79,6 +93,7 @@ void read_physical(Scene& s, const toml::table& root) {
     const toml::table& t = read_table(*n, "physical", "a table [physical] of dimensional inputs (SI units)");
     std::vector<std::string> known = model::physical_names();
     known.push_back("h_U");
+    known.push_back("unchecked");
     check_known(t, "physical", known);
     if (s.problem.params.kind != model::ModelKind::Bush)
         throw ConfigError("physical", "[physical]", "model.kind = \"bush\"", "the test models have no physical units");
@@ -91,6 +106,11 @@ void read_physical(Scene& s, const toml::table& root) {
         model::Params tmp;
         model_h_U_key().read(tmp, *v, "physical.h_U", s);
         p.h_U = tmp.h_U;
+    }
+    if (const toml::node* v = t.get("unchecked")) {
+        std::vector<std::string> ranged;  // the keys with a plausible range (model/plausibility.hpp)
+        for (const auto& r : model::plausible_ranges()) ranged.push_back(r.key);
+        s.physical_unchecked = read_names(*v, "physical.unchecked", ranged, 0, ranged.size());
     }
     s.physical = std::move(p);
 }
@@ -126,7 +146,12 @@ void finish_physical(Scene& s, const toml::table& root) {
                               fmt::format("model.{} is derived from [physical] ({})", name, src));
     }
 
+    // Single keys before joint conditions, the model's own ranges before plausibility (issue 15).
+    model::validate_physical_keys(ph, "physical.");
+    const model::PlausibilityInputs plausible = plausibility_inputs(s);
+    model::check_plausible_keys(ph, plausible);
     model::validate_physical(ph, "physical.");
+    model::check_plausible_derived(ph, plausible);
     model::Params p = s.problem.params;
     model::apply_physical(ph, p);
     try {
@@ -277,6 +302,11 @@ std::string physical_effective_toml(const Scene& s) {
         const toml::table t = h_U_table(*ph.h_U);
         out += fmt::format("{:<28}# times in s\n", "h_U = " + detail::inline_toml(*t.get("h_U")));
     }
+    if (!s.physical_unchecked.empty()) {
+        toml::array a;
+        for (const auto& k : s.physical_unchecked) a.push_back(k);
+        out += fmt::format("{:<28}# plausibility not checked (docs/scenes.md)\n", "unchecked = " + detail::inline_toml(a));
+    }
     const model::Params& q = s.problem.params;
     out += "# eq. 15 gives (in place of these [model] keys):\n#  ";
     std::size_t col = 3;
@@ -322,6 +352,9 @@ std::vector<PhysicalKeyDoc> physical_key_docs() {
                                                  : (k.name == "phi2_0" ? "none (then model.x0)" : "none (then model.v0)");
         v.push_back({k.name, "float", def, k.range.allowed + " [" + k.unit + "]", k.doc + " [" + k.unit + "]"});
     }
+    v.push_back({"unchecked", "array of strings", "[]",
+                 "keys of [physical] that have a plausible range (docs/scenes.md \"Plausible ranges\")",
+                 "keys whose plausibility for machine elements is not checked (the model's own ranges still are)"});
     v.push_back({"h_U", "float or table", "none (then model.h_U)",
                  "as model.h_U, with the ramp and the table times in s",
                  "imposed interference (load) history h_U(t), times in seconds (mapped to tau = t/t_star)"});

@@ -110,7 +110,7 @@ double read_time(const toml::node& n, const std::string& path, const Scene& s, c
     const auto* str = n.as_string();
     if (!str) return read_real(n, path, r, allowed);
     const std::string shown = "\"" + str->get() + "\"";
-    const std::string with_time = allowed + " in tau, or a time \"NUMBER s|ms|us\" in a scene with [physical]";
+    const std::string with_time = allowed + " in tau, or a time \"NUMBER UNIT\" (UNIT s, ms or us) in a scene with [physical]";
     model::Quantity q;
     std::string why;
     if (!model::parse_quantity(str->get(), q, why)) throw ConfigError(path, shown, with_time, why);
@@ -140,7 +140,7 @@ Key<T> time_key(std::string name, F field, Range r, std::string doc, std::string
     k.read = [field, r, bare = k.allowed](T& t, const toml::node& n, const std::string& path, const Scene& s) {
         field(t) = read_time(n, path, s, r, bare);
     };
-    k.allowed += " (tau), or a time \"NUMBER s|ms|us\" with [physical]";
+    k.allowed += " (tau), or a time \"NUMBER UNIT\" (UNIT s, ms or us) with [physical]";
     return k;
 }
 
@@ -475,7 +475,7 @@ const std::vector<Key<OutputOptions>>& outputs_keys() {
         grid.name = "grid";
         grid.type = "table";
         grid.allowed = "{ start >= 0, stop <= solver.horizon, points >= 1 }; defaults start = 0, stop = horizon, points = 101; "
-                       "start and stop in tau, or times \"NUMBER s|ms|us\" with [physical]";
+                       "start and stop in tau, or times \"NUMBER UNIT\" (UNIT s, ms or us) with [physical]";
         grid.doc = "uniform output grid of `points` times from start to stop";
         grid.default_text = "none";
         grid.read = [](O& o, const toml::node& n, const std::string& path, const Scene& s) {

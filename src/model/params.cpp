@@ -47,6 +47,11 @@ bool LoadHistory::is_constant() const {
     return std::all_of(values.begin(), values.end(), [&](double x) { return x == values.front(); });
 }
 
+double LoadHistory::max_value() const {
+    if (kind != Kind::Table || values.empty()) return 1.0;
+    return *std::max_element(values.begin(), values.end());
+}
+
 std::vector<double> LoadHistory::breakpoints() const {
     if (kind == Kind::Ramp) return {ramp};
     if (kind == Kind::Table) {

@@ -9,6 +9,7 @@
 #include <numbers>
 
 #include "tribomc/model/errors.hpp"
+#include "tribomc/model/plausibility.hpp"
 
 namespace tribomc::model {
 
@@ -133,7 +134,8 @@ std::string num(double x) { return format_number(x); }
 // Derived quantities in messages (V0, f0, bounds): 6 significant digits, not 0.09999999999999999.
 std::string sig(double x) { return fmt::format("{:.6g}", x); }
 
-bool find_violation(const Physical& p, Violation& v) {
+// The checks of single keys: each given value in its range, the mechanical group, the heat group.
+bool find_key_violation(const Physical& p, Violation& v) {
     auto bad = [&](const std::string& key, double x, std::string allowed, std::string detail) {
         v = {key, num(x), std::move(allowed), std::move(detail)};
         return true;
@@ -143,7 +145,10 @@ bool find_violation(const Physical& p, Violation& v) {
         const double x = p.*(k.member);
         if (!given(x)) continue;
         if (!std::isfinite(x)) return bad(k.name, x, k.range.allowed + ", finite", "not finite");
-        if (!in_range(k.range, x)) return bad(k.name, x, k.range.allowed, "out of range");
+        if (!in_range(k.range, x)) {
+            const std::string hint = slip_hint(k.name, x);
+            return bad(k.name, x, k.range.allowed, hint.empty() ? "out of range" : "out of range (" + hint + ")");
+        }
     }
     // The mechanical group is required.
     for (const auto& k : key_table())
@@ -164,24 +169,64 @@ bool find_violation(const Physical& p, Violation& v) {
                 return true;
             }
     }
+    return false;
+}
+
+// A failed condition on several keys (V0 < V_min, ...): blamed on the key farthest from its
+// plausible range (plausibility.hpp; ties: the formula's order), with what that key must satisfy
+// and every key of the condition listed by that distance.
+struct Bound {
+    std::vector<std::string> keys;
+    std::vector<std::string> allowed;  // per key, what it must satisfy with the others held
+    std::string detail;
+};
+bool blame(const Physical& p, const Bound& b, Violation& v) {
+    const std::vector<std::string> order = order_by_distance(p, b.keys);
+    const std::size_t i = static_cast<std::size_t>(std::find(b.keys.begin(), b.keys.end(), order.front()) - b.keys.begin());
+    v = {order.front(), num(get_physical(p, order.front())), b.allowed[i],
+         b.detail + "; the keys it is formed from, farthest from their plausible range first: " + distance_list(p, order)};
+    return true;
+}
+
+// The conditions on several keys: the paper's regime, the initial angle, the load history, and
+// every mapped parameter finite.
+bool find_violation(const Physical& p, Violation& v) {
+    if (find_key_violation(p, v)) return true;
+    auto bad = [&](const std::string& key, double x, std::string allowed, std::string detail) {
+        v = {key, num(x), std::move(allowed), std::move(detail)};
+        return true;
+    };
     // The paper's regime: the shaft's surface speed on the weakening branch of eq. 5.
     const double V0 = p.Omega * p.R1;
     if (!(V0 < p.V_min))
-        return bad("Omega", p.Omega,
-                   fmt::format("Omega < V_min/R1 = {} rad/s (V0 = Omega*R1 below V_min: the paper's regime)",
-                               sig(p.V_min / p.R1)),
-                   fmt::format("V0 = Omega*R1 = {} m/s is {} physical.V_min = {} m/s", sig(V0),
-                               V0 == p.V_min ? "equal to" : "above", num(p.V_min)));
+        return blame(p,
+                     {{"Omega", "R1", "V_min"},
+                      {fmt::format("Omega < V_min/R1 = {} rad/s (V0 = Omega*R1 below V_min: the paper's regime)", sig(p.V_min / p.R1)),
+                       fmt::format("R1 < V_min/Omega = {} m (V0 = Omega*R1 below V_min: the paper's regime)", sig(p.V_min / p.Omega)),
+                       fmt::format("V_min > Omega*R1 = {} m/s (V0 = Omega*R1 below V_min: the paper's regime)", sig(V0))},
+                      fmt::format("V0 = Omega*R1 = {} m/s is {} physical.V_min = {} m/s", sig(V0),
+                                  V0 == p.V_min ? "equal to" : "above", num(p.V_min))},
+                     v);
     const double f0 = p.F0 - p.kappa * V0;
     if (!(f0 > 0.0))
-        return bad("kappa", p.kappa, fmt::format("kappa < F0/V0 = {} s/m", sig(p.F0 / V0)),
-                   fmt::format("f0 = F0 - kappa*V0 = {} is not positive (kinetic friction at the shaft speed V0 = {} m/s)",
-                               sig(f0), sig(V0)));
+        return blame(p,
+                     {{"kappa", "F0", "Omega", "R1"},
+                      {fmt::format("kappa < F0/V0 = {} s/m", sig(p.F0 / V0)), fmt::format("F0 > kappa*V0 = {}", sig(p.kappa * V0)),
+                       fmt::format("Omega < F0/(kappa*R1) = {} rad/s", sig(p.F0 / (p.kappa * p.R1))),
+                       fmt::format("R1 < F0/(kappa*Omega) = {} m", sig(p.F0 / (p.kappa * p.Omega)))},
+                      fmt::format("f0 = F0 - kappa*V0 = {} is not positive (kinetic friction at the shaft speed V0 = {} m/s)",
+                                  sig(f0), sig(V0))},
+                     v);
     const double fmin = p.F0 - p.kappa * p.V_min;
     if (!(fmin > 0.0))
-        return bad("kappa", p.kappa, fmt::format("kappa < F0/V_min = {} s/m (friction never negative)", sig(p.F0 / p.V_min)),
-                   fmt::format("F0 - kappa*V_min = {} is not positive (the friction coefficient above V_min = {} m/s)",
-                               sig(fmin), num(p.V_min)));
+        return blame(p,
+                     {{"kappa", "F0", "V_min"},
+                      {fmt::format("kappa < F0/V_min = {} s/m (friction never negative)", sig(p.F0 / p.V_min)),
+                       fmt::format("F0 > kappa*V_min = {} (friction never negative)", sig(p.kappa * p.V_min)),
+                       fmt::format("V_min < F0/kappa = {} m/s (friction never negative)", sig(p.F0 / p.kappa))},
+                      fmt::format("F0 - kappa*V_min = {} is not positive (the friction coefficient above V_min = {} m/s)",
+                                  sig(fmin), num(p.V_min))},
+                     v);
     if (given(p.phi2_0) && !(std::fabs(p.phi2_0) <= p.Delta_phi))
         return bad("phi2_0", p.phi2_0, fmt::format("|phi2_0| <= Delta_phi = {} rad", num(p.Delta_phi)),
                    "outside the clearance");
@@ -275,6 +320,11 @@ ParamRange physical_range(const std::string& name) {
 }
 
 // ---- checks ----------------------------------------------------------------------------------
+
+void validate_physical_keys(const Physical& p, const std::string& prefix) {
+    Violation v;
+    if (find_key_violation(p, v)) throw ConfigError(prefix + v.key, v.value, v.allowed, v.detail);
+}
 
 void validate_physical(const Physical& p, const std::string& prefix) {
     Violation v;

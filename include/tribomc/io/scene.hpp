@@ -52,6 +52,9 @@ struct Scene {
     /// through eq. 15 at these nominal values; io::sample_params() maps each sample.
     std::optional<model::Physical> physical;
     bool has_physical() const { return physical.has_value(); }
+    /// physical.unchecked: the [physical] keys whose plausibility for machine elements is not
+    /// checked (model/plausibility.hpp; the model's own ranges still are).
+    std::vector<std::string> physical_unchecked;
     /// Where the scene came from (a path, or a label such as "<string>").
     std::string origin;
     /// The scene as run: the file's table with --set applied, re-serialised as canonical TOML

@@ -25,6 +25,8 @@ struct LoadHistory {
     double slope(double tau) const;
     /// True when h_U is the same constant for all τ ≥ 0 (step, or a constant table).
     bool is_constant() const;
+    /// The largest value h_U takes (1 for the step and the ramp; a table's largest value).
+    double max_value() const;
     /// The breakpoints τ > 0 where h_U has a kink (ramp end, table times); the integrators stop there.
     std::vector<double> breakpoints() const;
     /// "1", "{ ramp = 2 }", "{ times = [...], values = [...] }" as in a scene file.

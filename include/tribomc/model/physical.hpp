@@ -137,11 +137,15 @@ UnitScale result_unit(const std::string& name, const Scales& s);
 ///  - each key's range (R1, R2, B2, Delta_phi, Omega, F0, V_min, E1, U0, alpha1, lambda1, a1,
 ///    alpha_T > 0; k2, kappa, K_w >= 0; 0 <= nu1 < 0.5; 0 <= eta <= 1; |phi2_0| <= Delta_phi;
 ///    all finite);
-///  - V0 = Ω·R1 < V_min (key "Omega", naming V_min and the side it is on);
-///  - f0 = F0 − κ·V0 > 0 and F0 − κ·V_min > 0 (friction never negative; key "kappa");
+///  - V0 = Ω·R1 < V_min, f0 = F0 − κ·V0 > 0 and F0 − κ·V_min > 0 (friction never negative): a
+///    failed one names the key of it farthest from its plausible range (model::order_by_distance;
+///    ties: Omega, resp. kappa, first) and lists all of its keys;
 ///  - the load history (times in s);
 ///  - every mapped parameter finite (no overflow).
 void validate_physical(const Physical& p, const std::string& prefix = "physical.");
+/// Only the checks of single keys (each value's range, the mechanical group, the heat group),
+/// which come before the plausibility of single keys (plausibility.hpp) and the joint conditions.
+void validate_physical_keys(const Physical& p, const std::string& prefix = "physical.");
 /// The same checks without throwing: "" when valid, else a sample's failure reason such as
 /// "invalid_physical:Omega" (code) — for per-sample mapping in an ensemble.
 std::string check_physical(const Physical& p);
