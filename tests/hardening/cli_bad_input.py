@@ -1,7 +1,7 @@
 #!/usr/bin/python3
 """Bad input at the command line, whole-program (issue 6 item 1; docs/hardening.md).
 
-Every case (90) runs the built `tribomc` binary (`run` under `mpirun -q -n 2`) on a bad scene, a bad
+Every case (105) runs the built `tribomc` binary (`run` under `mpirun -q -n 2`) on a bad scene, a bad
 --set value, a bad option or a bad output path, and asserts what the issue asks of every one:
 
   * exit status 2;
@@ -50,8 +50,13 @@ horizon = 20.0
 """
 UNIFORM_K = '[uncertain.k]\ndistribution = "uniform"\nlower = 0.9\nupper = 1.0\n'
 
+# The physical scene shipped with the project (issue 15: unit slips, SI limits and horizons).
+with open(os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "ensembles", "bronze-bush.toml")) as _f:
+    BRONZE = _f.read()
+
 # Files made in WORKDIR before the cases run: name -> bytes (str is UTF-8 text).
 FILES = {
+    "bronze.toml": BRONZE,
     "ishigami.toml": ISHIGAMI,
     "bush.toml": BUSH,
     "other.toml": ISHIGAMI.replace("samples = 32", "samples = 16"),
@@ -137,6 +142,33 @@ CASES = [
      ["solver.direct_step = 1e-05", "more than 2e6", "5e-05 <= direct_step <= 1", "solver.horizon = 100"]),
     ("check", "direct heat step above 1", ["T", "check", "direct.toml", "--set", "solver.direct_step=2"],
      ["solver.direct_step = 2", "larger than 1", "direct_step <= 1"]),
+    # ---- check: physical scenes (issue 15): unit slips caught with the right key, SI limits -------
+    ("check", "U0 in um typed as m", ["T", "check", "bronze.toml", "--set", "physical.U0=0.2"],
+     ["physical.U0 = 0.2", "an interference of 0.2 m", "in um? 0.2 um = 2e-7 m", 'physical.unchecked = ["U0"]']),
+    ("check", "R1 in mm typed as m", ["T", "check", "bronze.toml", "--set", "physical.R1=20"],
+     ["physical.R1 = 20", "a shaft radius of 20 m", "in mm? 20 mm = 0.02 m"]),
+    ("check", "K_w in mm^3/(N*m) typed as m^2/N", ["T", "check", "bronze.toml", "--set", "physical.K_w=1e-6"],
+     ["physical.K_w = 1e-06", "1e-19 … 1e-11 m^2/N", "in mm^3/(N*m)? 1e-06 mm^3/(N*m) = 1e-15 m^2/N"]),
+    ("check", "Omega in rpm typed as rad/s", ["T", "check", "bronze.toml", "--set", "physical.Omega=40000"],
+     ["physical.Omega = 40000", "0.1 … 10000 rad/s", "in rpm? 40000 rpm = 4188.79 rad/s"]),
+    ("check", "a derived bound names its keys by distance", ["T", "check", "bronze.toml", "--set", "physical.R1=20",
+                                                             "--set", 'physical.unchecked=["R1"]'],
+     ["physical.R1 = 20", "V0 = Omega*R1 = 800 m/s", "R1 = 20 m (1.3 decades above", "Omega = 40 rad/s (plausible)"]),
+    ("check", "an uncertain input's tail outside its plausible range", ["T", "check", "bronze.toml", "--set",
+                                                                          "uncertain.K_w.sigma=3"],
+     ["uncertain.K_w", "0.1 % quantile", "1e-19 … 1e-11 m^2/N"]),
+    ("check", "horizon in seconds with t_star uncertain", ["T", "check", "bronze.toml", "--set", "solver.horizon=0.5 s"],
+     ['solver.horizon = "0.5 s"', "uncertain input Omega", "e.g. 3968.05"]),
+    ("check", "horizon in seconds in a dimensionless scene", ["T", "check", "bush.toml", "--set", "solver.horizon=0.5 s"],
+     ['solver.horizon = "0.5 s"', "needs a scene with [physical]"]),
+    ("check", "exceedance limit in the wrong unit", ["T", "check", "bronze.toml", "--set", 'outputs.exceed={theta_max="12 MPa"}'],
+     ['outputs.exceed.theta_max = "12 MPa"', "theta_max in K, not in MPa"]),
+    ("check", "exceedance limit with a unit in a dimensionless scene", ["T", "check", "bush.toml", "--set",
+                                                                          'outputs.exceed={p_max="6 MPa"}'],
+     ['outputs.exceed.p_max = "6 MPa"', "needs a scene in physical units"]),
+    ("check", "sensitivity of an exceedance of an unknown scalar", ["T", "check", "bronze.toml", "--set",
+                                                                      'sensitivity.outputs=["theta_mx > 12 K"]'],
+     ['sensitivity.outputs[0] = "theta_mx > 12 K"', "not a scalar output"]),
     # ---- solve ----------------------------------------------------------------------------------
     ("solve", "bad scene", ["T", "solve", "unknown-key.toml"], ["solver.horizn = 50", "did you mean solver.horizon?"]),
     ("solve", "--set out of range", ["T", "solve", "bush.toml", "--set", "model.omega_t=-1"],
