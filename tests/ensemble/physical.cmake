@@ -6,3 +6,12 @@ add_test(NAME "physical: a [physical] ensemble on 2 ranks stores SI inputs, mapp
                  ${CMAKE_CURRENT_BINARY_DIR}/physical)
 set_tests_properties("physical: a [physical] ensemble on 2 ranks stores SI inputs, mapped inputs and scales; summary and report convert each sample with its own scales"
                      PROPERTIES ENVIRONMENT "${TRIBOMC_TEST_ENV}" TIMEOUT 90)
+
+# SI in and out (issue 15; tests/ensemble/check_si.py): exceedance limits with units equal the
+# fraction of /samples x the stored per-sample scale above them, the exceedance indicator's
+# sensitivity, summary in SI by default with class-conditional means in SI, a horizon in seconds.
+add_test(NAME "physical: SI exceedance limits equal /samples x the stored scales; summary in SI by default; a horizon in seconds"
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_si.py $<TARGET_FILE:tribomc> ${CMAKE_SOURCE_DIR}
+                 ${CMAKE_CURRENT_BINARY_DIR}/si)
+set_tests_properties("physical: SI exceedance limits equal /samples x the stored scales; summary in SI by default; a horizon in seconds"
+                     PROPERTIES ENVIRONMENT "${TRIBOMC_TEST_ENV}" TIMEOUT 120)
