@@ -99,7 +99,7 @@ const std::vector<PlausibleRange>& plausible_ranges() {
         {"lambda1", 0.1, 500.0, false, "a thermal conductivity", "polymers (0.2 W/(m*K)) to copper (400 W/(m*K))"},
         {"a1", 1e-8, 2e-4, false, "a thermal diffusivity", "polymers (1e-7 m^2/s) to silver (1.7e-4 m^2/s)"},
         {"alpha_T", 1.0, 1e7, false, "a heat transfer coefficient", "free convection (2 W/(m^2*K)) to thin-film contact conductance"},
-        {"eta", 0.0, 1.0, true, "a share of the frictional heat", "the model's own range: a share"},
+        {"eta", 0.0, 1.0, false, "a share of the frictional heat", "the model's own range: a share"},
         {"K_w", 1e-19, 1e-11, true, "an Archard wear constant",
          "specific wear rates of sliding pairs, 1e-10 to 1e-2 mm^3/(N*m) (1 mm^3/(N*m) = 1e-9 m^2/N); 0: no wear"},
     };

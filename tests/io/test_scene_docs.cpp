@@ -10,6 +10,7 @@
 
 #include "tribomc/io/scene.hpp"
 #include "tribomc/model/params.hpp"
+#include "tribomc/model/plausibility.hpp"
 
 namespace {
 
@@ -154,5 +155,38 @@ TEST_CASE("Every field of the solver, classify and output options is a scene key
             INFO(name << "::" << f << " needs the scene key " << section << "." << key);
             CHECK(is_key(section, key));
         }
+    }
+}
+
+TEST_CASE("docs/scenes.md lists every plausible range of [physical] with the code's bounds", "[io][scene][docs]") {
+    std::ifstream in(TRIBOMC_SOURCE_DIR "/docs/scenes.md");
+    REQUIRE(in.good());
+    std::map<std::string, std::string> rows;  // key → its "plausible (SI)" cell
+    std::string line;
+    bool inside = false;
+    while (std::getline(in, line)) {
+        if (line.rfind("### ", 0) == 0) inside = line == "### Plausible ranges";
+        if (!inside || line.rfind("| `", 0) != 0) continue;
+        const auto a = line.find('`') + 1, b = line.find('`', a);
+        const auto c1 = line.find('|', b) + 1, c2 = line.find('|', c1);
+        rows[line.substr(a, b - a)] = trim(line.substr(c1, c2 - c1));
+    }
+    for (const auto& r : tribomc::model::plausible_ranges()) {
+        INFO(r.key);
+        REQUIRE(rows.count(r.key) == 1);
+        std::string cell = rows.at(r.key);
+        double lo = 0.0, hi = 0.0;
+        if (cell.rfind("0, or up to ", 0) == 0) {
+            hi = std::stod(cell.substr(12));
+        } else {
+            if (cell.rfind("0, or ", 0) == 0) cell = cell.substr(6);
+            const auto dots = cell.find("…");
+            REQUIRE(dots != std::string::npos);
+            lo = std::stod(cell.substr(0, dots));
+            hi = std::stod(cell.substr(dots + std::string("…").size()));
+        }
+        CHECK(lo == r.lo);
+        CHECK(hi == r.hi);
+        CHECK(rows.at(r.key).rfind("0, or", 0) == (r.zero_ok ? 0u : std::string::npos));
     }
 }
