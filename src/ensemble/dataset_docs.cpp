@@ -121,6 +121,9 @@ constexpr Entry kEntries[] = {
     {"/summary/*/exceed/*/ci", "1", "Wilson interval of P({q} > {q2}) at sensitivity.level"},
     {"/summary/*/exceed/*/n", "1", "ok samples that count with a value of {q}"},
     {"/summary/*/exceed/*/exceed", "1", "of those, the samples with {q} > {q2}"},
+    {"/summary/*/exceed/*/limit", "=limit",
+     "the limit {q2}: dimensionless, or (written with a unit) in SI, compared with each sample's {q} in SI"},
+    {"/summary/*/exceed/*/unit", "", "the SI unit of a limit written with a unit (each sample's {q} times its own scale)"},
     {"/summary/*/mean", "=q", "mean of {q} over the ok samples that count (draws of the input distribution)"},
     {"/summary/*/std", "=q", "standard deviation (n - 1) of {q} over the ok samples that count"},
     {"/summary/*/mean_ci", "=q", "confidence interval of the mean of {q} (Student t at sensitivity.level)"},
@@ -296,6 +299,8 @@ std::optional<DatasetDoc> dataset_doc(const std::string& path) {
             const char* su = scale_unit(q);
             if (!su) return std::nullopt;
             d.units = su;
+        } else if (u == "=limit") {  // "12 K": in the scalar's SI unit (issue 15); "1.5": dimensionless
+            d.units = q2.find(' ') == std::string::npos ? "1" : model::result_unit(q, {}).unit;
         } else if (u == "=columns" || u == "=ones") {
             d.units = "";  // per column: describe_datasets() writes the array
         }

@@ -149,13 +149,19 @@ def main():
         check("design/block" not in f, "morris: no Saltelli block column")
 
     # Physical units: per-sample scales, SI input columns, regime map.
-    phys = run(tribomc, os.path.join(scenes, "physical-scales.toml"), p("physical.h5"), ["design.samples=8"])
-    check_file(phys, "physical scene (scales, regime)")
+    phys = run(tribomc, os.path.join(scenes, "physical-scales.toml"), p("physical.h5"),
+               ["design.samples=8", 'outputs.exceed={ theta_max = "0.7 K", p_max = [1.0, "4 MPa"] }',
+                'sensitivity.outputs=["theta_max > 0.7 K"]'])
+    check_file(phys, "physical scene (scales, regime, SI limits, an exceedance's sensitivity)")
     with h5py.File(phys, "r") as f:
         check(column_units(f, "inputs/values") == ["rad/s", "m"], f"/inputs/values units {column_units(f, 'inputs/values')}")
         s = f["physical/scales/P_star"].attrs
         check(text(s["units"]) == "Pa" and text(s["unit"]) == "Pa", "/physical/scales/P_star: units = unit = Pa")
         check(text(f["physical/scales/t_star"].attrs["units"]) == "s", "/physical/scales/t_star in s")
+        check(text(f["summary/theta_max/exceed/0.7 K/limit"].attrs["units"]) == "K"
+              and text(f["summary/p_max/exceed/4 MPa/limit"].attrs["units"]) == "Pa"
+              and text(f["summary/p_max/exceed/1/limit"].attrs["units"]) == "1",
+              "an exceedance limit with a unit is in its SI unit, one without is dimensionless")
     br = run(tribomc, os.path.join(ens, "bronze-bush.toml"), p("bronze.h5"), ["design.samples=4"])
     with h5py.File(br, "r") as f:
         check(column_units(f, "inputs/values") == ["rad/s", "1/Pa"], f"bronze bush: Omega in rad/s, K_w in 1/Pa")
