@@ -490,6 +490,8 @@ void to_physical_units(Summary& s) {
         else if (!x.levels.empty()) x.quantiles = uq::quantiles_sorted(sorted, x.levels);
         conditional_in_si(s, x.name, all, counts, classes);
     }
+    const PerSample rows{*scene, counts};
+    survival_in_seconds(s, f, &rows, level);
 }
 
 // A result file of a scene with [physical]: its root scales, or (a run killed before its final
@@ -511,8 +513,6 @@ bool is_physical(const Summary& s) {
     } catch (const ConfigError&) {
         return false;
     }
-    const PerSample rows{*scene, counts};
-    survival_in_seconds(s, f, &rows, level);
 }
 
 // The command that finishes an incomplete file: its own scene (`run FILE.h5 --resume`), as many
