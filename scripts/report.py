@@ -57,7 +57,7 @@ UNITS = {
     "wear_final": ("U0", "m"), "wear": ("U0", "m"),
     "period": ("t_star", "s"), "tau": ("t_star", "s"),
     "tau_contact_lost": ("t_star", "s"), "tau_rest": ("t_star", "s"), "tau_first_stick": ("t_star", "s"),
-    "tau_runaway": ("t_star", "s"),
+    "tau_runaway": ("t_star", "s"), "runaway_rate": ("1/t_star", "1/s"),
     "v_impact_max": ("Delta_phi/t_star", "rad/s"), "v": ("Delta_phi/t_star", "rad/s"),
     "phi": ("Delta_phi", "rad"), "impact_energy": ("E_star", "J/m"),
 }
@@ -93,6 +93,8 @@ class Physical:
         src = self.nominal if nominal else self.rows
         if key == "Delta_phi/t_star":
             return src["Delta_phi"] / src["t_star"]
+        if key == "1/t_star":  # a rate per unit tau
+            return 1.0 / src["t_star"]
         return src[key]
 
     def factor(self, name, nominal=False):
@@ -647,6 +649,7 @@ def tables(f):
         md.append("")
     if "summary/orbit/counts" in f:
         md += motion_tables(f)
+        md += seizure_text(f, ph)
     md += exceed_table(f)
     md += conditional_table(f, ph)
     if "sensitivity" in f:
@@ -665,6 +668,29 @@ def tables(f):
             md.append(f"| {o} | {method} | " + ", ".join(parts) + " |")
         md.append("")
     return md
+
+
+def seizure_text(f, ph):
+    """For a physical file, P(runaway) as P(seizure) in words (issue 15; docs/runaway.md §4)."""
+    if ph is None or "summary/orbit/classes" not in f:
+        return []
+    names = strings(f["summary/orbit/classes"])
+    if "runaway" not in names:
+        return []
+    k = names.index("runaway")
+    cnt, p, ci = f["summary/orbit/counts"][()], f["summary/orbit/probability"][()], f["summary/orbit/probability_ci"][()]
+    n = int(cnt.sum())
+    words = (f"**P(seizure) = {fmt(p[k])}** [{fmt(ci[k, 0])}, {fmt(ci[k, 1])}] (95 % Wilson): "
+             f"{'none' if cnt[k] == 0 else int(cnt[k])} of {n} samples seized within the horizon — thermal runaway, "
+             "the contact pressure rising without bound through solver.p_runaway (docs/runaway.md).")
+    if cnt[k] > 0 and "samples/tau_runaway" in f:
+        fac, _ = ph.factor("tau_runaway")
+        t = (f["samples/tau_runaway"][()] * fac)[summary_rows(f)]
+        t = t[np.isfinite(t)]
+        if t.size:
+            q05, q50, q95 = np.quantile(t, [0.05, 0.5, 0.95])
+            words += f" Time to seizure: median {fmt(q50)} s (5–95 %: {fmt(q05)} to {fmt(q95)} s)."
+    return [words, ""]
 
 
 def exceed_table(f):

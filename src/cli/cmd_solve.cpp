@@ -311,7 +311,7 @@ void write_h5(const std::string& path, const io::Scene& sc, const solver::Sample
     }
     vec(ge, "tau", tau);
     vec(ge, "kind", kind);
-    attr_s(ge, "kind_names", "impact,stick_begin,stick_end,rest_begin,rest_end,contact_lost,contact_regained");
+    attr_s(ge, "kind_names", "impact,stick_begin,stick_end,rest_begin,rest_end,contact_lost,contact_regained,runaway");
     vec(ge, "stop", stop);
     vec(ge, "v_before", vb);
     vec(ge, "v_after", va);

@@ -571,6 +571,45 @@ void print_class_table(const Summary& s) {
     fmt::print("\n");
 }
 
+// P(runaway) of a file of a scene with [physical], in words (issue 15; docs/runaway.md §4): there
+// thermal runaway is the seizure of the bush. nullopt for dimensionless files and files whose
+// enum has no `runaway` (written before it existed).
+struct Seizure {
+    std::int64_t count = 0, n = 0;
+    double probability = NAN, lo = NAN, hi = NAN;
+    std::string words;
+};
+std::optional<Seizure> seizure(const Summary& s) {
+    if (!s.scales) return std::nullopt;
+    const auto it = std::find(s.classes.begin(), s.classes.end(), "runaway");
+    const auto k = static_cast<std::size_t>(it - s.classes.begin());
+    if (it == s.classes.end() || k >= s.counts.size() || 2 * k + 1 >= s.prob_ci.size()) return std::nullopt;
+    Seizure z;
+    z.count = s.counts[k];
+    for (auto c : s.counts) z.n += c;
+    z.probability = k < s.prob.size() ? s.prob[k] : NAN;
+    z.lo = s.prob_ci[2 * k];
+    z.hi = s.prob_ci[2 * k + 1];
+    double P = NAN, H = NAN;  // the scene's p_runaway and horizon
+    try {
+        const io::Scene sc = io::parse_scene(s.scene, s.file + ":scene");
+        const double pr = sc.problem.solver.p_runaway;
+        P = std::isnan(pr) ? 100.0 * sc.problem.params.h_U.max_value() : pr;
+        H = sc.problem.solver.horizon;
+    } catch (const ConfigError&) {
+    }
+    z.words = fmt::format("P(seizure) = {} [{}, {}] (95% Wilson): {} of {} samples seized within the horizon (tau = {}, "
+                          "{} s at the nominal t_star): thermal runaway, the contact pressure rising without bound "
+                          "(through solver.p_runaway = {}, {} Pa at the nominal P_star)",
+                          num(z.probability), num(z.lo), num(z.hi), z.count == 0 ? std::string("none") : std::to_string(z.count),
+                          z.n, num(H), num(H * s.scales->t_star), num(P), num(P * s.scales->P_star));
+    for (const auto& x : s.scalars)
+        if (x.name == "tau_runaway" && x.n_valid > 0)
+            z.words += fmt::format("; time to seizure {} {} (median; 5-95 %: {} to {})", num(quantile_at(x, 0.5)),
+                                   x.unit.empty() ? "tau" : x.unit, num(quantile_at(x, 0.05)), num(quantile_at(x, 0.95)));
+    return z;
+}
+
 // The motion type over time: one row per window, one column per class that occurs in any window.
 void print_timeline_table(const Summary& s) {
     const auto& t = s.timeline;
@@ -676,6 +715,7 @@ void print_tables(const Summary& s) {
     }
     if (!s.classes.empty()) {
         print_class_table(s);
+        if (const auto z = seizure(s)) fmt::print("{}\n\n", z->words);
         print_timeline_table(s);
         print_survival_table(s);
     }
@@ -872,6 +912,11 @@ void print_json(const Summary& s) {
         w.end_array();
         if (!s.settled_counts.empty()) w.field("settled_counts", s.settled_counts);
         w.end_object();
+        if (const auto z = seizure(s)) {  // a physical file: P(runaway) is P(seizure) (issue 15)
+            w.key("seizure").begin_object().field("count", z->count).field("n", z->n).field("probability", z->probability);
+            w.key("ci").begin_array().value(z->lo).value(z->hi).end_array();
+            w.field("words", z->words).end_object();
+        }
         write_motion_json(w, s);
     }
     if (!s.exceed.empty()) {

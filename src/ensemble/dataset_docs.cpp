@@ -53,12 +53,15 @@ constexpr Quantity kQuantities[] = {
     {"tau_first_stick", "1", "first time tau of a stick phase; NaN: not within the horizon"},
     {"tau_runaway", "1",
      "time tau at which p passed solver.p_runaway while rising (thermal runaway, seizure); NaN: no runaway"},
-    {"runaway_rate", "1", "growth rate of p per unit tau over its last e-folding before tau_runaway; NaN: no runaway"},
+    {"runaway_rate", "1",
+     "growth rate of p per unit tau over its last e-folding before tau_runaway, 1/(tau_runaway - tau(p = p_runaway/e)); "
+     "NaN: no runaway"},
     {"thermal_gain_rest", "1",
      "steady-state gain of the thermal loop with the bush at rest, g = gamma1 Psi(0) omega1 / (omega_t Bi); "
      "g >= 1 drives runaway"},
     {"thermal_gain", "1",
-     "steady-state gain of the thermal loop with Psi(v)|omega1 - v| averaged over the classification window"},
+     "steady-state gain of the thermal loop with Psi(v)|omega1 - v| averaged (weight p) over the classification window "
+     "(docs/runaway.md §3)"},
     {"y", "1", "output of the test model at the row's inputs"},
     // Series (/series/<name>, N x T, and /summary/series/<name>).
     {"phi", "1", "bush angle phi = phi2/Delta_phi on the output grid (stops at -1 and +1)"},

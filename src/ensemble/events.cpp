@@ -155,7 +155,7 @@ std::string events_staging_dir(const std::string& out) { return out + ".events";
 
 io::Handle event_kind_enum_type() {
     io::Handle t(H5Tenum_create(H5T_NATIVE_INT8), io::Handle::Kind::Datatype, "H5Tenum_create");
-    for (int i = 0; i <= static_cast<int>(solver::EventKind::ContactRegained); ++i) {
+    for (int i = 0; i <= static_cast<int>(solver::EventKind::Runaway); ++i) {
         const auto v = static_cast<std::int8_t>(i);
         io::check(H5Tenum_insert(t, solver::to_string(static_cast<solver::EventKind>(i)), &v), "H5Tenum_insert");
     }

@@ -366,6 +366,22 @@ const std::vector<Key<Scene>>& effects_keys() {
 
 // ---- [solver] [classify] [outputs] ---------------------------------------------------------------
 
+// solver.p_runaway (docs/runaway.md §4): unset means 100·max h_U, inf switches the detection off.
+Key<SolverOptions> p_runaway_key() {
+    Range r = gt(0.0);
+    r.allow_inf = true;
+    Key<SolverOptions> k = real_key<SolverOptions>(
+        "p_runaway", [](SolverOptions& o) -> double& { return o.p_runaway; }, r,
+        "contact pressure whose rise through it ends a heated sample as runaway (thermal runaway, the model's seizure; "
+        "inf: never)",
+        "p_runaway > 0, or inf");
+    k.write = [](const SolverOptions& o, toml::table& out) {
+        if (!std::isnan(o.p_runaway)) out.insert_or_assign("p_runaway", o.p_runaway);
+    };
+    k.default_text = "100 x max h_U";
+    return k;
+}
+
 const std::vector<Key<SolverOptions>>& solver_keys() {
     using S = SolverOptions;
     using solver::HeatMethod;
@@ -432,6 +448,7 @@ const std::vector<Key<SolverOptions>>& solver_keys() {
         real_key<S>("chatter_speed", [](S& o) -> double& { return o.chatter_speed; }, open(0.0, 1.0),
                     "rebound speed below which impacts at a stop are summed as a chatter sequence (<= 1e-4 keeps results "
                     "independent of it)"),
+        p_runaway_key(),
     };
     return keys;
 }

@@ -459,7 +459,9 @@ UnitScale result_unit(const std::string& n, const Scales& s) {
     if (n == "v_impact_max" || n == "v") return u(s.Delta_phi / s.t_star, "rad/s");
     if (n == "phi") return u(s.Delta_phi, "rad");
     if (n == "impact_energy") return u(s.E_star, "J/m");
-    if (n == "impacts" || n == "stick_fraction" || n == "rest_fraction" || n == "cost" || n == "cycle_drift")
+    if (n == "runaway_rate") return u(1.0 / s.t_star, "1/s");  // per unit tau: per t*
+    if (n == "impacts" || n == "stick_fraction" || n == "rest_fraction" || n == "cost" || n == "cycle_drift" ||
+        n == "thermal_gain_rest" || n == "thermal_gain")
         return u(1.0, "1");
     return UnitScale{1.0, "", false};
 }

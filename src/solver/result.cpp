@@ -16,6 +16,7 @@ const char* to_string(EventKind k) {
         case EventKind::RestEnd: return "rest_end";
         case EventKind::ContactLost: return "contact_lost";
         case EventKind::ContactRegained: return "contact_regained";
+        case EventKind::Runaway: return "runaway";
     }
     return "?";
 }
@@ -44,7 +45,8 @@ const std::array<const char*, kScalarCount>& scalar_names() {
     static const std::array<const char*, kScalarCount> n = {
         "p_max", "p_mean", "p_final", "theta_max", "theta_final", "wear_final", "impacts",
         "v_impact_max", "impact_energy", "stick_fraction", "rest_fraction", "period", "cost", "cycle_drift",
-        "tau_contact_lost", "tau_rest", "tau_first_stick"};
+        "tau_contact_lost", "tau_rest", "tau_first_stick", "tau_runaway", "runaway_rate", "thermal_gain_rest",
+        "thermal_gain"};
     return n;
 }
 
@@ -52,7 +54,8 @@ double get_scalar(const Scalars& s, int i) {
     const double* f[kScalarCount] = {&s.p_max, &s.p_mean, &s.p_final, &s.theta_max, &s.theta_final,
                                      &s.wear_final, &s.impacts, &s.v_impact_max, &s.impact_energy,
                                      &s.stick_fraction, &s.rest_fraction, &s.period, &s.cost,
-                                     &s.cycle_drift, &s.tau_contact_lost, &s.tau_rest, &s.tau_first_stick};
+                                     &s.cycle_drift, &s.tau_contact_lost, &s.tau_rest, &s.tau_first_stick,
+                                     &s.tau_runaway, &s.runaway_rate, &s.thermal_gain_rest, &s.thermal_gain};
     return (i >= 0 && i < kScalarCount) ? *f[i] : NAN;
 }
 

@@ -22,7 +22,9 @@
 
 #include "colloc.hpp"
 #include "roots.hpp"
+#include "runaway.hpp"
 #include "tribomc/model/friction.hpp"
+#include "tribomc/model/thermal_gain.hpp"
 #include "tribomc/solver/classify.hpp"
 #include "tribomc/solver/closed_form.hpp"
 #include "tribomc/solver/coupling.hpp"
@@ -41,7 +43,7 @@ constexpr double kSqrtJump = 1e3;
 
 enum class Mode { Slip, Stick, Rest };
 
-enum class HitKind { None, StopPlus, StopMinus, Level, Release, RestRelease, ContactOpen, ContactClose };
+enum class HitKind { None, StopPlus, StopMinus, Level, Release, RestRelease, ContactOpen, ContactClose, Runaway };
 
 struct Hit {
     HitKind kind = HitKind::None;
@@ -317,6 +319,8 @@ private:
     double last_event_t_ = -1.0;
     long same_t_ = 0;
     bool failed_ = false;
+    bool runaway_ = false;          // p passed solver.p_runaway while rising: the sample ended (docs/runaway.md §4)
+    detail::RunawayWatch watch_;    // ... the last e-folding and the window's thermal gain
     SampleResult R_;
 };
 
@@ -404,6 +408,9 @@ void Driver::init() {
     }
     cpl_ = make_coupling(m_, e, o_);
     nz_ = cpl_->size();
+    // Thermal runaway is watched with heat on (docs/runaway.md §4): p_runaway, default 100·max h_U.
+    if (e.heat && !cf_) watch_.level = std::isnan(o_.p_runaway) ? 100.0 * m_.h_U.max_value() : o_.p_runaway;
+    watch_.window_start = T_ - classify_window(T_, pr_.classify);
     z_.assign(static_cast<std::size_t>(nz_), 0.0);
     cpl_->initial(z_.data());
     R_.work.modes = cpl_->modes();
@@ -633,6 +640,12 @@ void Driver::handle(const Hit& h) {
             log(EventKind::ContactRegained);
             return;
         }
+        case HitKind::Runaway: {  // docs/runaway.md §4: the sample ends here
+            runaway_ = true;
+            trace_.runaway_tau = t_;
+            log(EventKind::Runaway);
+            return;
+        }
     }
 }
 
@@ -850,13 +863,20 @@ double Driver::next_breakpoint(double t) const {
 void Driver::rk_record(double ta, double tb, double phiref, bool include_end, const std::vector<double>* sub) {
     // Grid outputs on (ta, tb] and extrema sampled at the sub-sample points.
     double* b = buf_.data();
+    double g_at = 0.0;  // the sliding factor Ψ(v)·|ω1 − v| at the last state_at (docs/runaway.md §3)
     auto state_at = [&](double t, double& phi, double& v, double& p, double& th) {
         dn_->all_off(t - dn_->t0(), b);
         phi = phiref + b[0];
         v = b[1];
         const double g = g_of_mode(v);
+        g_at = g;
         p = open_ ? 0.0 : std::max(0.0, cpl_->contact(t, b + 3, g));
         th = cpl_->theta(t, b + 3, g, p);
+    };
+    auto p_at = [&](double t) {
+        double phi, v, p, th;
+        state_at(t, phi, v, p, th);
+        return p;
     };
     double phi, v, p, th;
     while (gi_ < grid_.size() && (grid_[gi_] < tb || (include_end && grid_[gi_] <= tb))) {
@@ -869,14 +889,19 @@ void Driver::rk_record(double ta, double tb, double phiref, bool include_end, co
         // the vertex of the parabola through it and its neighbours (twice): p and θ are smooth
         // within a step, so the sampled maximum is then exact to ~(h/7)^6 instead of ~(h/7)^2.
         const std::size_t m = sub->size();
-        double ts[16], ps[16], ths[16];
+        double ts[16], ps[16], ths[16], gs[16];
         const std::size_t mm = std::min<std::size_t>(m, 16);
         ts[0] = ta;
         state_at(ta, phi, v, ps[0], ths[0]);
+        gs[0] = g_at;
         for (std::size_t j = 1; j < mm; ++j) {
             ts[j] = j + 1 == m ? tb : ta + (tb - ta) * (*sub)[j];
             state_at(ts[j], phi, v, ps[j], ths[j]);
+            gs[j] = g_at;
+            watch_.add(ts[j - 1], ts[j], ps[j - 1], ps[j], gs[j - 1], gs[j]);
         }
+        watch_.rise(ta, ts[mm - 1], ps[0], ps[mm - 1], p_at);
+
         auto refine = [&](const double* y, bool theta) {
             std::size_t k = 0;
             for (std::size_t j = 1; j < mm; ++j)
@@ -926,11 +951,17 @@ void Driver::rk_record(double ta, double tb, double phiref, bool include_end, co
         sample_extrema(pb, tb_);
         return;
     }
+    state_at(ta, phi, v, p, th);
+    double t0 = ta, p0 = p, g0 = g_at;
+    const double pa = p;
     for (int j = 1; j <= kSub; ++j) {
         const double t = ta + (tb - ta) * j / kSub;
         state_at(t, phi, v, p, th);
         sample_extrema(p, th);
+        watch_.add(t0, t, p0, p, g0, g_at);
+        t0 = t, p0 = p, g0 = g_at;
     }
+    watch_.rise(ta, tb, pa, p, p_at);
 }
 
 Hit Driver::rk_find_event(double ta, double tb, double phiref, double& te) {
@@ -1096,6 +1127,15 @@ Hit Driver::rk_find_event(double ta, double tb, double phiref, double& te) {
                 },
                 {}, HitKind::RestRelease, 0, 0, nullptr);
         if (contact_varies) scan(contact_g, {}, open_ ? HitKind::ContactClose : HitKind::ContactOpen, 0, 0, nullptr);
+    }
+    // Thermal runaway (docs/runaway.md §4): p rising through solver.p_runaway, scanned only on a
+    // step that ends above it (one pressure evaluation per step otherwise).
+    if (watch_.watched() && !open_) {
+        auto runaway_g = [&](double t) {
+            dn_->all_off(t, b);
+            return cpl_->contact(ta + t, b + 3, g_of_mode(b[1])) - watch_.level;
+        };
+        if (runaway_g(H) >= 0.0) scan(runaway_g, {}, HitKind::Runaway, 0, 0, nullptr);
     }
     return hit;
 }
@@ -1691,7 +1731,7 @@ SampleResult Driver::run() {
     } else {
         init();
     }
-    while (!failed_ && t_ < T_) {
+    while (!failed_ && !runaway_ && t_ < T_) {
         if (R_.work.steps >= o_.max_steps) {  // the closed-form path's bound (the RK loop checks its own)
             fail("step_cap: more than " + std::to_string(o_.max_steps) + " steps by tau = " + fmtd(t_));
             break;
@@ -1723,14 +1763,23 @@ SampleResult Driver::run() {
         s.wear_final = cpl_->wear(z_.data());
         sample_extrema(s.p_final, s.theta_final);
     }
+    // A sample that ran away ended at tau_runaway: its averages are over [0, tau_runaway].
+    const double T_run = runaway_ ? t_ : T_;
     s.p_max = p_max_;
-    s.p_mean = int_p_ / T_;
+    s.p_mean = int_p_ / T_run;
     s.theta_max = theta_max_;
     s.impacts = static_cast<double>(impacts_);
     s.v_impact_max = vimp_max_;
     s.impact_energy = energy_;
-    s.stick_fraction = stick_time_ / T_;
-    s.rest_fraction = rest_time_ / T_;
+    s.stick_fraction = stick_time_ / T_run;
+    s.rest_fraction = rest_time_ / T_run;
+    s.thermal_gain_rest = pr_.effects.heat ? model::thermal_gain_rest(m_) : 0.0;  // docs/runaway.md §1
+    s.thermal_gain = pr_.effects.heat ? watch_.gain(m_) : 0.0;                     // docs/runaway.md §3
+    if (runaway_) {
+        s.tau_runaway = t_;
+        s.runaway_rate = watch_.rate(t_);
+    }
+    trace_.end.runaway = runaway_;
     trace_.end.failed = failed_;
     trace_.end.contact_open = open_;
     trace_.end.resting = mode_ == Mode::Rest;

@@ -2,6 +2,7 @@
 // (scene keys [solver], [classify], [outputs]; DESIGN.md). Each field says what it does.
 #pragma once
 
+#include <limits>
 #include <map>
 #include <string>
 #include <vector>
@@ -76,6 +77,9 @@ struct SolverOptions {
     /// (to second order in the rebound speed) and the bush rests at the stop from the limit time.
     /// Results do not depend on it beyond round-off as long as it is small (≤ 1e-4).
     double chatter_speed = 1e-6;
+    /// Thermal runaway (docs/runaway.md §4): a sample whose p passes this while rising ends there as
+    /// `runaway` (status ok). NaN: 100·max h_U; inf: never. Only with heat on.
+    double p_runaway = std::numeric_limits<double>::quiet_NaN();
 };
 
 struct ClassifyOptions {

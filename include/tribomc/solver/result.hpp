@@ -10,7 +10,8 @@
 
 namespace tribomc::solver {
 
-enum class EventKind { Impact, StickBegin, StickEnd, RestBegin, RestEnd, ContactLost, ContactRegained };
+/// Runaway: p passed solver.p_runaway while rising; the sample ends there (docs/runaway.md §4).
+enum class EventKind { Impact, StickBegin, StickEnd, RestBegin, RestEnd, ContactLost, ContactRegained, Runaway };
 const char* to_string(EventKind k);
 
 struct Event {
@@ -110,8 +111,12 @@ struct Scalars {
     /// Orbit::cycle_drift, and the first-passage times (NaN when not reached within the horizon,
     /// 0 when the state holds at τ = 0): contact opens, a rest at a stop begins, a stick begins.
     double cycle_drift = NAN, tau_contact_lost = NAN, tau_rest = NAN, tau_first_stick = NAN;
+    /// Thermal runaway (docs/runaway.md): when p passed solver.p_runaway while rising, and its
+    /// growth rate over its last e-folding (NaN: no runaway); the steady-state gains of the thermal
+    /// loop at rest against the stop (closed form) and of the motion in the classification window.
+    double tau_runaway = NAN, runaway_rate = NAN, thermal_gain_rest = NAN, thermal_gain = NAN;
 };
-constexpr int kScalarCount = 17;
+constexpr int kScalarCount = 21;
 const std::array<const char*, kScalarCount>& scalar_names();
 double get_scalar(const Scalars& s, int i);
 double get_scalar(const Scalars& s, const std::string& name);  // NaN when unknown
