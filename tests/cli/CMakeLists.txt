@@ -45,3 +45,10 @@ add_test(NAME "cli: the motion type from solve --json's events (an independent P
          COMMAND ${_py} ${CMAKE_CURRENT_SOURCE_DIR}/check_classes.py $<TARGET_FILE:tribomc> ${CMAKE_SOURCE_DIR})
 set_tests_properties("cli: the motion type from solve --json's events (an independent Python classifier) agrees with orbit"
   PROPERTIES LABELS cli TIMEOUT 120)
+# Thermal runaway (issue 15): the bronze bush at rest runs away (solve), an ensemble of it reports
+# P(seizure) in words, equal to /samples; the report says it too.
+add_test(NAME "cli: the bronze bush at rest runs away (class runaway, scalars at tau_runaway, series NaN after); summary and report say P(seizure)"
+         COMMAND ${_py} ${CMAKE_CURRENT_SOURCE_DIR}/check_runaway.py $<TARGET_FILE:tribomc> ${CMAKE_SOURCE_DIR}
+                 ${CMAKE_CURRENT_BINARY_DIR}/runaway)
+set_tests_properties("cli: the bronze bush at rest runs away (class runaway, scalars at tau_runaway, series NaN after); summary and report say P(seizure)"
+  PROPERTIES LABELS cli ENVIRONMENT "${TRIBOMC_TEST_ENV}" TIMEOUT 120)
