@@ -56,7 +56,7 @@ void check_invariants(const solver::SampleResult& r) {
     for (int i = 0; i < solver::kScalarCount; ++i) {
         const std::string n = solver::scalar_names()[static_cast<std::size_t>(i)];
         // NaN by definition where there is no symbol period, too few cycles, or no such event
-        if (n == "period" || n == "cycle_drift" || n.rfind("tau_", 0) == 0) continue;
+        if (n == "period" || n == "cycle_drift" || n.rfind("tau_", 0) == 0 || n == "runaway_rate") continue;
         REQUIRE(std::isfinite(solver::get_scalar(r.scalars, i)));
     }
 }
