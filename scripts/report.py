@@ -29,6 +29,9 @@ and its time axis (t = tau*t_star of that sample) and interpolate linearly onto 
 to the shortest sample horizon; a file without per-sample scales (or one too big to hold its series
 in memory) gets the stored bands times the nominal scales, and the caption says so. Every PNG
 carries its axis labels in its "Description" text chunk. Files without scales stay dimensionless.
+index.md also has the exceedance table of outputs.exceed (a limit with a unit, "12 K", was compared
+in SI by the run), the class-conditional means (in SI for a physical file) and, for a physical file,
+P(runaway) said as P(seizure) with the time to seizure in s (issue 15, docs/runaway.md).
 Debian's python3 with h5py, numpy and matplotlib (Agg backend: no display needed).
 """
 import argparse

@@ -1129,13 +1129,18 @@ Hit Driver::rk_find_event(double ta, double tb, double phiref, double& te) {
         if (contact_varies) scan(contact_g, {}, open_ ? HitKind::ContactClose : HitKind::ContactOpen, 0, 0, nullptr);
     }
     // Thermal runaway (docs/runaway.md §4): p rising through solver.p_runaway, scanned only on a
-    // step that ends above it (one pressure evaluation per step otherwise).
+    // step that ends near or above it. The gate is the dense output's p = d(∫p)/dτ at the step end
+    // (a polynomial, no heat-mode sum), with a margin for its error.
     if (watch_.watched() && !open_) {
-        auto runaway_g = [&](double t) {
-            dn_->all_off(t, b);
-            return cpl_->contact(ta + t, b + 3, g_of_mode(b[1])) - watch_.level;
-        };
-        if (runaway_g(H) >= 0.0) scan(runaway_g, {}, HitKind::Runaway, 0, 0, nullptr);
+        double p_end = 0.0;
+        dn_->off(2, H, &p_end);
+        if (p_end >= 0.99 * watch_.level)
+            scan(
+                [&](double t) {
+                    dn_->all_off(t, b);
+                    return cpl_->contact(ta + t, b + 3, g_of_mode(b[1])) - watch_.level;
+                },
+                {}, HitKind::Runaway, 0, 0, nullptr);
     }
     return hit;
 }
