@@ -17,13 +17,6 @@ namespace tribomc::io {
 
 namespace {
 
-std::string trim(const std::string& s) {
-    std::size_t a = 0, b = s.size();
-    while (a < b && std::isspace(static_cast<unsigned char>(s[a]))) ++a;
-    while (b > a && std::isspace(static_cast<unsigned char>(s[b - 1]))) --b;
-    return s.substr(a, b - a);
-}
-
 bool is_scalar(const Scene& s, const std::string& name) {
     for (const auto& n : output_names(s.problem.params.kind))
         if (n == name) return true;
@@ -81,8 +74,8 @@ std::optional<ExceedOutput> parse_exceed_output(const Scene& s, const std::strin
     if (gt == std::string::npos) return std::nullopt;
     const std::string allowed = "\"SCALAR > LIMIT\", e.g. \"theta_max > 12 K\" or \"p_max > 1.5\"";
     ExceedOutput o;
-    o.scalar = trim(text.substr(0, gt));
-    const std::string limit = trim(text.substr(gt + 1));
+    o.scalar = model::trim_blanks(text.substr(0, gt));
+    const std::string limit = model::trim_blanks(text.substr(gt + 1));
     if (!is_scalar(s, o.scalar))
         throw ConfigError(path, "\"" + text + "\"", allowed, "\"" + o.scalar + "\" is not a scalar output");
     if (limit.empty()) throw ConfigError(path, "\"" + text + "\"", allowed, "no limit after '>'");

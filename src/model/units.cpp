@@ -30,14 +30,14 @@ std::string units_of(const std::string& base) {
 
 std::string Quantity::text() const { return format_number(value) + " " + unit; }
 
-namespace {
-
-std::string trim(const std::string& s) {
+std::string trim_blanks(const std::string& s) {
     std::size_t a = 0, b = s.size();
     while (a < b && std::isspace(static_cast<unsigned char>(s[a]))) ++a;
     while (b > a && std::isspace(static_cast<unsigned char>(s[b - 1]))) --b;
     return s.substr(a, b - a);
 }
+
+namespace {
 
 // "µ" (U+00B5, and the Greek mu U+03BC) is written "u" in the table.
 std::string ascii_micro(std::string u) {
@@ -62,7 +62,7 @@ double shifted(const std::string& number, int shift) {
 }  // namespace
 
 bool parse_quantity(const std::string& text, Quantity& q, std::string& why) {
-    const std::string t = trim(text);
+    const std::string t = trim_blanks(text);
     const char* begin = t.c_str();
     char* end = nullptr;
     errno = 0;
@@ -76,7 +76,7 @@ bool parse_quantity(const std::string& text, Quantity& q, std::string& why) {
         why = "not a finite decimal number";
         return false;
     }
-    const std::string unit = ascii_micro(trim(std::string(end)));
+    const std::string unit = ascii_micro(trim_blanks(std::string(end)));
     if (unit.empty()) {
         why = "no unit";
         return false;

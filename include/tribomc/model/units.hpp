@@ -30,6 +30,9 @@ struct Quantity {
     std::string text() const;
 };
 
+/// `s` without leading and trailing white space (also for callers that split text around a quantity).
+std::string trim_blanks(const std::string& s);
+
 /// Parse "NUMBER UNIT" (space optional, a finite number, a unit of unit_table()). Returns false
 /// with `why` ("no number", "unknown unit \"kK\"", ...) when the text is not one.
 bool parse_quantity(const std::string& text, Quantity& q, std::string& why);
