@@ -57,7 +57,7 @@ solver::ExceedLimit physical_limit(const Scene& s, const std::string& scalar, co
     std::string why;
     if (!model::parse_quantity(text, q, why)) throw ConfigError(path, shown, allowed, why);
     if (q.base != unit)
-        throw ConfigError(path, shown, allowed, fmt::format("{} measures {} in {}, not in {}", scalar, scalar, unit, q.unit));
+        throw ConfigError(path, shown, allowed, fmt::format("{} is in {}, not in {}", scalar, unit, q.unit));
     if (unit == "K" && !s.physical->has_heat())
         throw ConfigError(path, shown, "a scene with the heat keys of [physical] (alpha1, lambda1, a1, alpha_T, eta)",
                           "without them the temperature rise has no scale T_star");

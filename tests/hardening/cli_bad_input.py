@@ -162,7 +162,7 @@ CASES = [
     ("check", "horizon in seconds in a dimensionless scene", ["T", "check", "bush.toml", "--set", "solver.horizon=0.5 s"],
      ['solver.horizon = "0.5 s"', "needs a scene with [physical]"]),
     ("check", "exceedance limit in the wrong unit", ["T", "check", "bronze.toml", "--set", 'outputs.exceed={theta_max="12 MPa"}'],
-     ['outputs.exceed.theta_max = "12 MPa"', "theta_max in K, not in MPa"]),
+     ['outputs.exceed.theta_max = "12 MPa"', "theta_max is in K, not in MPa"]),
     ("check", "exceedance limit with a unit in a dimensionless scene", ["T", "check", "bush.toml", "--set",
                                                                           'outputs.exceed={p_max="6 MPa"}'],
      ['outputs.exceed.p_max = "6 MPa"', "needs a scene in physical units"]),
