@@ -33,7 +33,85 @@ namespace {
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 // Rows per HDF5 chunk of the N × T series datasets (a few rows: a row write touches one chunk).
 constexpr hsize_t kSeriesChunkRows = 16;
+
+// Creates one dataset of the list (its fill value, or its content written at creation).
+void create(hid_t f, const DatasetSpec& d) {
+    using T = DatasetSpec::Type;
+    if (d.strings) return io::write_strings(f, d.path, *d.strings);
+    if (d.values) return io::write_vector(f, d.path, *d.values);
+    const auto i8 = static_cast<std::int8_t>(d.fill);
+    const std::vector<char> empty(std::max<std::size_t>(d.string_length, 1), '\0');
+    switch (d.type) {
+        case T::F64: io::create_dataset(f, d.path, H5T_IEEE_F64LE, d.dims, &kNaN, d.chunk); return;
+        case T::I8: io::create_dataset(f, d.path, H5T_STD_I8LE, d.dims, &i8, d.chunk); return;
+        case T::I64: io::create_dataset(f, d.path, H5T_STD_I64LE, d.dims, &d.fill, d.chunk); return;
+        case T::OrbitEnum: io::create_dataset(f, d.path, orbit_enum_type(), d.dims, &i8, d.chunk); return;
+        case T::VlenString: io::create_dataset(f, d.path, io::vlen_string_type(), d.dims, nullptr, d.chunk); return;
+        case T::FixedString:
+            io::create_dataset(f, d.path, io::fixed_string_type(d.string_length), d.dims, empty.data(), d.chunk);
+            return;
+    }
+}
 }  // namespace
+
+const char* to_string(Part p) {
+    switch (p) {
+        case Part::Rows: return "rows";
+        case Part::Series: return "series";
+        case Part::Events: return "events";
+        case Part::Summary: return "summary";
+        case Part::Sensitivity: return "sensitivity";
+    }
+    return "?";
+}
+
+std::size_t element_bytes(const DatasetSpec& d) {
+    using T = DatasetSpec::Type;
+    switch (d.type) {
+        case T::F64: case T::I64: return 8;
+        case T::I8: case T::OrbitEnum: return 1;
+        case T::VlenString: return 16;  // length (4) + global heap id (12)
+        case T::FixedString: return d.string_length;
+    }
+    return 0;
+}
+
+std::vector<DatasetSpec> row_datasets(const Layout& L) {
+    using T = DatasetSpec::Type;
+    const auto N = static_cast<hsize_t>(L.n);
+    const auto d = static_cast<hsize_t>(L.inputs.size());
+    std::vector<DatasetSpec> v;
+    v.push_back({"inputs/names", T::VlenString, {d}, Part::Rows, {}, 0, nullptr, &L.inputs});
+    // The column order (HDF5 lists names sorted).
+    v.push_back({"run/scalars", T::VlenString, {L.scalars.size()}, Part::Rows, {}, 0, nullptr, &L.scalars});
+    v.push_back({"run/series", T::VlenString, {L.series.size()}, Part::Rows, {}, 0, nullptr, &L.series});
+    v.push_back({"inputs/values", T::F64, {N, d}, Part::Rows});
+    v.push_back({"samples/status", T::I8, {N}, Part::Rows, {}, -1});
+    v.push_back({"samples/reason", T::VlenString, {N}, Part::Rows});
+    // Filled with `failed`: a row's orbit means something only once its status is 0 or 1.
+    v.push_back({"samples/orbit", T::OrbitEnum, {N}, Part::Rows, {}, static_cast<std::int64_t>(solver::OrbitClass::failed)});
+    for (const auto& c : L.scalars) v.push_back({"samples/" + c, T::F64, {N}, Part::Rows});
+    if (L.timeline > 0) {  // the motion datasets (docs/classes.md §6)
+        v.push_back({"samples/settled", T::I8, {N}, Part::Rows});
+        DatasetSpec pattern{"samples/pattern", T::FixedString, {N}, Part::Rows};
+        pattern.string_length = kPatternLength;
+        v.push_back(pattern);
+        v.push_back({"samples/orbit_timeline", T::OrbitEnum, {N, static_cast<hsize_t>(L.timeline)}, Part::Rows, {},
+                     static_cast<std::int64_t>(solver::OrbitClass::failed)});
+    }
+    v.push_back({"timing/sample_seconds", T::F64, {N}, Part::Rows});
+    DatasetSpec reason{"run/reason_text", T::FixedString, {N}, Part::Rows};
+    reason.string_length = kReasonLength;
+    v.push_back(reason);
+    if (!L.series.empty()) {
+        const auto Tn = static_cast<hsize_t>(L.series_tau.size());
+        v.push_back({"series/tau", T::F64, {Tn}, Part::Series, {}, 0, &L.series_tau});
+        for (const auto& name : L.series)
+            v.push_back({"series/" + name, T::F64, {N, Tn}, Part::Series,
+                         {std::min<hsize_t>(kSeriesChunkRows, std::max<hsize_t>(N, 1)), Tn}});
+    }
+    return v;
+}
 
 void create_result_file(const std::string& path, const Layout& L, const FileMeta& meta) {
     const std::string tmp = path + ".tmp";
@@ -60,41 +138,7 @@ void create_result_file(const std::string& path, const Layout& L, const FileMeta
         // The scene (and the event cap) on disk before the possibly long allocation of the row
         // datasets: a run killed from here on leaves OUT.tmp with them, which --resume reads.
         check(H5Fflush(f, H5F_SCOPE_GLOBAL), "H5Fflush");
-
-        const auto N = static_cast<hsize_t>(L.n);
-        io::write_strings(f, "inputs/names", L.inputs);
-        io::write_strings(f, "run/scalars", L.scalars);  // the column order (HDF5 lists names sorted)
-        io::write_strings(f, "run/series", L.series);
-        Handle in = io::create_dataset(f, "inputs/values", H5T_IEEE_F64LE,
-                                       {N, static_cast<hsize_t>(L.inputs.size())}, &kNaN);
-        const std::int8_t st = -1;
-        Handle s = io::create_dataset(f, "samples/status", H5T_STD_I8LE, {N}, &st);
-        Handle vt = io::vlen_string_type();
-        Handle r = io::create_dataset(f, "samples/reason", vt, {N}, nullptr);
-        Handle et = orbit_enum_type();
-        // Fill with `failed`: a row's orbit means something only once its status is 0 or 1.
-        const auto failed = static_cast<std::int8_t>(solver::OrbitClass::failed);
-        Handle o = io::create_dataset(f, "samples/orbit", et, {N}, &failed);
-        for (const auto& c : L.scalars) io::create_dataset(f, "samples/" + c, H5T_IEEE_F64LE, {N}, &kNaN);
-        if (L.timeline > 0) {  // the motion datasets (docs/classes.md §6)
-            const std::int8_t no = 0;
-            io::create_dataset(f, "samples/settled", H5T_STD_I8LE, {N}, &no);
-            Handle pt = io::fixed_string_type(kPatternLength);
-            const std::vector<char> none(kPatternLength, '\0');
-            io::create_dataset(f, "samples/pattern", pt, {N}, none.data());
-            io::create_dataset(f, "samples/orbit_timeline", et, {N, static_cast<hsize_t>(L.timeline)}, &failed);
-        }
-        io::create_dataset(f, "timing/sample_seconds", H5T_IEEE_F64LE, {N}, &kNaN);
-        Handle rt = io::fixed_string_type(kReasonLength);
-        const std::vector<char> empty(kReasonLength, '\0');
-        Handle rr = io::create_dataset(f, "run/reason_text", rt, {N}, empty.data());
-        if (!L.series.empty()) {
-            io::write_vector(f, "series/tau", L.series_tau);
-            const auto T = static_cast<hsize_t>(L.series_tau.size());
-            for (const auto& name : L.series)
-                io::create_dataset(f, "series/" + name, H5T_IEEE_F64LE, {N, T}, &kNaN,
-                                   {std::min<hsize_t>(kSeriesChunkRows, std::max<hsize_t>(N, 1)), T});
-        }
+        for (const DatasetSpec& d : row_datasets(L)) create(f, d);
         // Test hook (TRIBOMC_TEST_PAUSE_CREATE=SECONDS): pause with every row dataset allocated but
         // not flushed, so that a test can kill the run while it creates the file
         // (tests/ensemble/resume_from_file.sh).

@@ -60,6 +60,38 @@ struct Layout {
     std::int64_t T() const { return static_cast<std::int64_t>(series_tau.size()); }
 };
 
+/// The parts of a result file, as the pre-flight estimate splits its size (docs/preflight.md):
+/// per-sample rows (/inputs, /samples, /timing, /run), series (/series), event logs (/events),
+/// statistics (/summary, /convergence) and the analysis (/sensitivity, /regime, /bifurcation).
+enum class Part { Rows, Series, Events, Summary, Sensitivity };
+constexpr int kPartCount = 5;
+const char* to_string(Part p);
+
+/// One dataset of the result file: its path, element type, shape and part. Phase 1 creates the
+/// file from this list (row_datasets) and the pre-flight estimate (preflight.hpp) sums the same
+/// list, so a dataset added here is created and counted alike. Float64 datasets are filled with
+/// NaN, integer ones with `fill`, strings are empty; `values` / `strings` (when set) are written
+/// at creation instead (they point into the Layout, which outlives the list).
+struct DatasetSpec {
+    enum class Type { F64, I8, I64, OrbitEnum, VlenString, FixedString };  // FixedString: string_length bytes
+    std::string path;
+    Type type = Type::F64;
+    std::vector<hsize_t> dims;
+    Part part = Part::Rows;
+    std::vector<hsize_t> chunk{};                       // empty: contiguous
+    std::int64_t fill = 0;                              // integer types
+    const std::vector<double>* values = nullptr;        // F64 written at creation (e.g. /series/tau)
+    const std::vector<std::string>* strings = nullptr;  // VlenString written at creation
+    std::size_t string_length = 0;                      // FixedString: bytes per element, NUL-padded
+};
+
+/// Bytes per element on disk (a variable-length string: its 16-byte reference; the text lives in
+/// the file's global heap).
+std::size_t element_bytes(const DatasetSpec& d);
+
+/// Every dataset phase 1 creates for `layout`, in creation order.
+std::vector<DatasetSpec> row_datasets(const Layout& layout);
+
 /// Root attributes set at creation (complete = 0, wall_seconds = 0).
 struct FileMeta {
     std::string scene;   // the scene text as run, with --set applied
