@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "tribomc/cli/command.hpp"
+#include "tribomc/ensemble/preflight.hpp"
 #include "tribomc/ensemble/run.hpp"
 #include "tribomc/io/h5.hpp"
 #include "tribomc/model/errors.hpp"
@@ -114,7 +115,14 @@ int collect_on_rank0(MPI_Comm ec, int size, const Failure& f) {
     return f.code;
 }
 
-int run_command(const tribomc::ensemble::RunOptions& o) {
+/// `run`'s options; the sizes stay text until MPI is up, so that a bad one is reported once.
+struct RunArgs {
+    tribomc::ensemble::RunOptions o;
+    std::string max_output, max_memory;  // --max-output, --max-memory (empty: not given)
+};
+
+int run_command(const RunArgs& args) {
+    tribomc::ensemble::RunOptions o = args.o;
     int provided = MPI_THREAD_SINGLE, rank = 0, size = 1;
     MPI_Init_thread(nullptr, nullptr, MPI_THREAD_MULTIPLE, &provided);
     MPI_Comm_rank(MPI_COMM_WORLD, &rank);
@@ -132,6 +140,8 @@ int run_command(const tribomc::ensemble::RunOptions& o) {
             throw tribomc::ConfigError("--min-chunk", std::to_string(o.chunks.min_chunk),
                                        "--min-chunk <= --max-chunk = " + std::to_string(o.chunks.max_chunk),
                                        "larger than --max-chunk");
+        if (!args.max_output.empty()) o.max_output = tribomc::ensemble::parse_size(args.max_output, "--max-output");
+        if (!args.max_memory.empty()) o.max_memory = tribomc::ensemble::parse_size(args.max_memory, "--max-memory");
         const auto rep = tribomc::ensemble::run_ensemble(MPI_COMM_WORLD, o);
         code = rep.exit_code;
     } catch (const tribomc::ConfigError& e) {
@@ -161,7 +171,8 @@ int run_command(const tribomc::ensemble::RunOptions& o) {
 }
 
 tribomc::cli::Registrar reg(30, [](CLI::App& app) {
-    auto o = std::make_shared<tribomc::ensemble::RunOptions>();
+    auto args = std::make_shared<RunArgs>();
+    tribomc::ensemble::RunOptions* o = &args->o;
     CLI::App* sub = app.add_subcommand(
         "run", "Run the ensemble of a scene (mpirun -n R tribomc run SCENE) into an HDF5 result file");
     sub->add_option("SCENE", o->scene_path,
@@ -183,9 +194,19 @@ tribomc::cli::Registrar reg(30, [](CLI::App& app) {
                     "With outputs.events: events stored per sample (the first ones; the rest are counted in "
                     "/events/dropped). Default 1000, or the file's cap when resuming")
         ->check(CLI::Range(std::int64_t{0}, std::int64_t{1} << 40));
-    sub->callback([o, cap] {
-        o->events_cap_given = cap->count() > 0;
-        tribomc::cli::set_exit_code(run_command(*o));
+    // Pre-flight (issue 19; docs/preflight.md): `tribomc check SCENE --out FILE` prints the same numbers.
+    sub->add_option("--max-output", args->max_output,
+                    "Refuse the run (exit 2, nothing written) when its peak disk use would exceed SIZE (e.g. 500GB, "
+                    "1.5TiB); it is refused anyway beyond 0.9 x the free space");
+    sub->add_flag("--allow-large", o->allow_large,
+                  "Run even when the peak disk use exceeds --max-output or 0.9 x the free space (a filesystem that grows)");
+    sub->add_option("--max-memory", args->max_memory,
+                    "Peak memory per rank (e.g. 4GB): rows are buffered and the post-pass reads in blocks that fit; a "
+                    "scene whose single sample cannot fit is refused. Default: a quarter of the machine's memory / "
+                    "ranks on the node");
+    sub->callback([args, cap] {
+        args->o.events_cap_given = cap->count() > 0;
+        tribomc::cli::set_exit_code(run_command(*args));
     });
 });
 

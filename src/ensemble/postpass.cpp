@@ -200,7 +200,7 @@ void put(std::vector<char>& b, const T& x) {
     std::memcpy(b.data() + at, &x, sizeof(T));
 }
 template <class T>
-T get(const std::vector<char>& b, std::size_t& pos) {
+T get(std::span<const char> b, std::size_t& pos) {
     if (pos + sizeof(T) > b.size()) throw std::runtime_error("postpass: truncated message");
     T x;
     std::memcpy(&x, b.data() + pos, sizeof(T));
@@ -239,7 +239,7 @@ std::vector<char> pack(const std::vector<SummaryEntry>& es) {
     return b;
 }
 
-std::vector<SummaryEntry> unpack(const std::vector<char>& b) {
+std::vector<SummaryEntry> unpack(std::span<const char> b) {
     std::size_t pos = 0;
     std::vector<SummaryEntry> es(get<std::uint64_t>(b, pos));
     for (auto& e : es) {

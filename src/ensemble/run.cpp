@@ -24,6 +24,7 @@
 #include "tribomc/ensemble/dataset_docs.hpp"
 #include "tribomc/ensemble/events.hpp"
 #include "tribomc/ensemble/postpass.hpp"
+#include "tribomc/ensemble/preflight.hpp"
 #include "tribomc/io/physical_h5.hpp"
 #include "tribomc/io/physical_io.hpp"
 #include "tribomc/ensemble/result_file.hpp"
@@ -240,6 +241,22 @@ private:
     double slow_seconds_ = 0;
 };
 
+/// The result file's layout for a scene: its rows, inputs and outputs as the evaluator gives them.
+Layout make_layout(const io::Scene& scene, const Sampler& sampler, const Evaluator& eval, std::int64_t events_cap) {
+    Layout L;
+    L.n = sampler.rows();
+    L.inputs = sampler.names();
+    L.scalars = eval.outputs();
+    if (!eval.series().empty()) {
+        L.series = eval.series();
+        L.series_tau = eval.grid();
+    }
+    L.events = scene.problem.outputs.events;
+    L.events_cap = events_cap;
+    if (scene.problem.params.kind == model::ModelKind::Bush) L.timeline = scene.problem.classify.timeline;
+    return L;
+}
+
 /// What differs between the file's layout `f` and this run's `r` ("" when nothing), for the
 /// --resume message: with the same scene, a file made by another version may have other columns.
 std::string layout_difference(const Layout& f, const Layout& r) {
@@ -372,23 +389,77 @@ TargetMeasure measure_target_width(const ParallelFile& pf, const Layout& L, cons
     return out;
 }
 
-/// Bytes the final serial phase may add to the file, generously: /samples/reason (a vlen pointer
-/// and a global-heap object per row), /events (the staged logs, assembled), /summary and the
-/// post-pass entries (payload plus an object header each), and slack for B-trees and heaps.
+/// Ranks of `comm` on this rank's node (shared memory), for the default --max-memory.
+int ranks_on_node(MPI_Comm comm) {
+    MPI_Comm node = MPI_COMM_NULL;
+    MPI_Comm_split_type(comm, MPI_COMM_TYPE_SHARED, 0, MPI_INFO_NULL, &node);
+    int n = 1;
+    MPI_Comm_size(node, &n);
+    MPI_Comm_free(&node);
+    return n;
+}
+
+/// Bytes a result file and its event staging files take now (a --resume needs only the rest).
+std::int64_t bytes_on_disk(const std::string& out) {
+    std::error_code ec;
+    std::int64_t b = static_cast<std::int64_t>(std::filesystem::file_size(out, ec));
+    if (ec) b = 0;
+    for (const auto& e : std::filesystem::directory_iterator(events_staging_dir(out), ec))
+        if (e.is_regular_file(ec)) b += static_cast<std::int64_t>(e.file_size(ec));
+    return b;
+}
+
+/// Rank 0, before anything is written (issue 19, preflight.hpp): the estimate, with a pilot only
+/// when event logs are stored (every other size follows from the layout), the memory plan, and
+/// the disk check unless --allow-large. Throws ConfigError when the run would not fit.
+Preflight preflight_run(const io::Scene& scene, const Layout& L, const RunOptions& o, const std::string& out, int ranks,
+                        int node_ranks, std::int64_t on_disk) {
+    std::optional<Pilot> pilot;
+    if (L.events) pilot = run_pilot(scene, PilotOptions{});
+    PreflightOptions po;
+    po.out = out;
+    po.ranks = ranks;
+    po.ranks_on_node = node_ranks;
+    po.max_memory = o.max_memory;
+    po.max_output = o.max_output;
+    po.max_chunk = o.chunks.max_chunk;
+    Preflight p = preflight(scene, L, pilot ? &*pilot : nullptr, po);
+    if (!o.allow_large) check_disk(p, on_disk);
+    const std::int64_t limit = o.max_memory > 0 ? o.max_memory : default_max_memory(node_ranks);
+    p.memory = plan_memory(scene, L, pilot ? &*pilot : nullptr, ranks, limit, o.chunks.max_chunk);
+    return p;
+}
+
+/// Stage a sample's event log (sample < 0: flush); a failing write (a full disk) says how much
+/// space the run needs and that --resume finishes it.
+void stage_or_explain(EventStager& st, std::int64_t sample, const std::vector<solver::Event>& events,
+                      std::int64_t peak_bytes, const std::string& out) {
+    try {
+        if (sample >= 0) st.add(sample, events);
+        else st.flush();
+    } catch (const std::exception& e) {
+        throw std::runtime_error(fmt::format("{}: not enough space for the event logs of {}? the run needs about {} at its "
+                                             "peak, {} are free: free space and run again with --resume (finished rows are kept)",
+                                             e.what(), out, format_bytes(static_cast<double>(peak_bytes)),
+                                             format_bytes(static_cast<double>(free_space(out)))));
+    }
+}
+
+/// Bytes the final serial phase may add to the file (preflight.hpp finish_reserve_bytes): the
+/// staged event logs as they are, and the post-pass entries' payload.
 std::int64_t finish_bytes_estimate(const std::string& out, const Layout& L, const std::vector<SummaryEntry>& post,
                                    bool stage_events) {
-    std::int64_t b = L.n * (static_cast<std::int64_t>(kReasonLength) + 48);
+    std::int64_t staged = 0, data = 0;
     if (stage_events) {
         std::error_code ec;
         for (const auto& e : std::filesystem::directory_iterator(events_staging_dir(out), ec))
-            if (e.is_regular_file(ec)) b += 2 * static_cast<std::int64_t>(e.file_size(ec));
+            if (e.is_regular_file(ec)) staged += static_cast<std::int64_t>(e.file_size(ec));
     }
     for (const SummaryEntry& e : post) {
-        b += 4096 + 8 * static_cast<std::int64_t>(e.d.size() + e.i.size());
-        for (const auto& x : e.s) b += 64 + static_cast<std::int64_t>(x.size());
+        data += 8 * static_cast<std::int64_t>(e.d.size() + e.i.size());
+        for (const auto& x : e.s) data += 64 + static_cast<std::int64_t>(x.size());
     }
-    const std::int64_t objects = 16 + static_cast<std::int64_t>(L.scalars.size()) * (4 + 3 * kClasses) + 4 * kClasses;
-    return b + objects * 4096 + (4 << 20);
+    return finish_reserve_bytes(L, staged, static_cast<std::int64_t>(post.size()), data);
 }
 
 /// Reserve `bytes` past the end of `path` (the copy of `out` being finished) before the final
@@ -408,8 +479,10 @@ void reserve_for_finish(const std::string& path, const std::string& out, std::in
         ::close(fd);
         throw std::runtime_error(fmt::format(
             "not enough space to finish {}: reserving {:.3g} MB for /samples/reason, /events and /summary failed ({}); "
-            "every row is in the file (complete = 0): free space and run again with --resume",
-            out, static_cast<double>(bytes) / 1e6, std::strerror(rc)));
+            "the final phase needs {} more ({} free): every row is in the file (complete = 0): free space and run "
+            "again with --resume",
+            out, static_cast<double>(bytes) / 1e6, std::strerror(rc), format_bytes(static_cast<double>(bytes)),
+            format_bytes(static_cast<double>(free_space(path)))));
     }
     ::close(fd);
 }
@@ -537,6 +610,53 @@ void finish_file(const std::string& path, const std::string& out, const Layout& 
 
 }  // namespace
 
+Layout scene_layout(const io::Scene& scene, std::int64_t events_cap) {
+    const Sampler sampler(run_scene(scene));
+    const Evaluator eval(scene, sampler.names());
+    return make_layout(scene, sampler, eval, events_cap);
+}
+
+Pilot run_pilot(const io::Scene& scene, const PilotOptions& o) {
+    const Sampler sampler(run_scene(scene));
+    Evaluator eval(scene, sampler.names());
+    const Layout L = make_layout(scene, sampler, eval, 0);
+    Pilot p;
+    p.class_counts.assign(kClasses, 0);
+    p.values.assign(L.scalars.size(), {});
+    const std::int64_t N = sampler.rows(), M = std::clamp<std::int64_t>(o.samples, 1, std::max<std::int64_t>(N, 1));
+    RowBlock b;
+    double reasons = 0;
+    const double horizon = scene.problem.solver.horizon, window = scene.problem.classify.window;
+    const double t_settled = horizon - (window > 0 ? window : 0.3 * horizon);  // as the bifurcation diagram
+    const double t0 = steady_seconds();
+    for (std::int64_t k = 0; k < M && N > 0; ++k) {
+        if (k > 0 && o.max_seconds > 0 && steady_seconds() - t0 > o.max_seconds) break;
+        const std::int64_t i = (2 * k + 1) * N / (2 * M);  // spread evenly over the design
+        b.reset(L, i, 1);
+        sampler.row(i, b.inputs.data());
+        const bool failed = eval(b.inputs.data(), b, 0, -1);  // rank -1: no test hook
+        ++p.samples;
+        p.seconds.push_back(b.seconds[0]);
+        if (failed) {
+            ++p.failed;
+            reasons += static_cast<double>(strnlen(b.reason.data(), kReasonLength));
+        } else {
+            const int cls = b.orbit[0];
+            if (cls >= 0 && cls < kClasses) ++p.class_counts[static_cast<std::size_t>(cls)];
+            for (std::size_t c = 0; c < L.scalars.size(); ++c) p.values[c].push_back(b.scalars[c][0]);
+        }
+        if (!L.events) continue;
+        p.events.push_back(static_cast<std::int64_t>(eval.events().size()));
+        std::int64_t settled = 0;
+        for (const solver::Event& e : eval.events())
+            settled += e.kind == solver::EventKind::Impact && e.tau >= t_settled && std::isfinite(e.v_before);
+        p.settled_impacts.push_back(std::min<std::int64_t>(settled, kBifurcationMaxImpacts));
+    }
+    p.wall_seconds = steady_seconds() - t0;
+    p.reason_bytes = p.failed > 0 ? reasons / static_cast<double>(p.failed) : 0.0;
+    return p;
+}
+
 RunReport run_ensemble(MPI_Comm comm, const RunOptions& o) {
     const double t_start = MPI_Wtime();
     const int rank = rank_of(comm), size = size_of(comm);
@@ -567,18 +687,9 @@ RunReport run_ensemble(MPI_Comm comm, const RunOptions& o) {
     Evaluator eval(scene, sampler.names());
     const bool test_model = scene.problem.params.kind != model::ModelKind::Bush;
 
-    Layout L;
-    L.n = sampler.rows();
-    L.inputs = sampler.names();
-    L.scalars = eval.outputs();
-    if (!eval.series().empty()) {
-        L.series = eval.series();
-        L.series_tau = eval.grid();
-    }
-    L.events = scene.problem.outputs.events;
     // A result file as the scene: its own event cap unless --events-cap says otherwise.
-    L.events_cap = o.events_cap_given || src.events_cap < 0 ? o.events_cap : src.events_cap;
-    if (!test_model) L.timeline = scene.problem.classify.timeline;
+    Layout L =
+        make_layout(scene, sampler, eval, o.events_cap_given || src.events_cap < 0 ? o.events_cap : src.events_cap);
     FileMeta meta;
     meta.scene = scene.text;
     meta.seed = static_cast<std::int64_t>(scene.design.seed);
@@ -597,6 +708,10 @@ RunReport run_ensemble(MPI_Comm comm, const RunOptions& o) {
     int stage_events = L.events ? 1 : 0;
     int complete_before = 0;  // --resume of a file that is already complete
     FileIdentity out_identity;  // rank 0: the result file's device and inode, checked while rows run
+    // Pre-flight (rank 0, broadcast): rows buffered per write, the post-pass's series block, and
+    // the disk the run needs at its peak (for the messages of a run that runs out of space).
+    Preflight pre;
+    const int node_ranks = ranks_on_node(comm);
     if (rank == 0) {
         try {
             namespace fs = std::filesystem;
@@ -625,6 +740,9 @@ RunReport run_ensemble(MPI_Comm comm, const RunOptions& o) {
             if (exists && o.force && !io::is_hdf5(rep.out))
                 throw ConfigError("--out", rep.out, "an HDF5 result file to replace with --force",
                                   "not an HDF5 file, not replaced");
+            // Nothing is written when the run would not fit on the disk or in --max-memory (the
+            // bytes of a file --resume continues or --force replaces count as available).
+            pre = preflight_run(scene, L, o, rep.out, size, node_ranks, exists ? bytes_on_disk(rep.out) : 0);
             if (exists && o.resume) {
                 if (!io::is_hdf5(rep.out))
                     throw ConfigError("--out", rep.out, "a result file of tribomc run", "not an HDF5 file");
@@ -698,7 +816,15 @@ RunReport run_ensemble(MPI_Comm comm, const RunOptions& o) {
                 // to no file now.
                 fs::remove_all(events_staging_dir(rep.out));
                 fs::remove(finishing_path(rep.out));
-                create_result_file(rep.out, L, meta);
+                try {
+                    create_result_file(rep.out, L, meta);
+                } catch (const io::H5Error& e) {
+                    throw std::runtime_error(fmt::format("{}: not enough space to create {}? it needs {} as created ({} at the run's "
+                                                         "peak), {} free on its filesystem",
+                                                         e.what(), rep.out, format_bytes(static_cast<double>(pre.created_bytes)),
+                                                         format_bytes(static_cast<double>(pre.peak_disk_bytes)),
+                                                         format_bytes(static_cast<double>(free_space(rep.out)))));
+                }
                 todo = IntervalSet::range(L.n);
             }
             out_identity = file_identity(rep.out);
@@ -713,6 +839,13 @@ RunReport run_ensemble(MPI_Comm comm, const RunOptions& o) {
         }
     }
     err.share(comm);
+    {
+        std::int64_t plan_numbers[3] = {pre.memory.buffer_rows, pre.memory.postpass_block_bytes, pre.peak_disk_bytes};
+        MPI_Bcast(plan_numbers, 3, MPI_INT64_T, 0, comm);
+        pre.memory.buffer_rows = plan_numbers[0];
+        pre.memory.postpass_block_bytes = plan_numbers[1];
+        pre.peak_disk_bytes = plan_numbers[2];
+    }
     MPI_Bcast(&resumed, 1, MPI_INT64_T, 0, comm);
     MPI_Bcast(&run_id, 1, MPI_INT, 0, comm);
     MPI_Bcast(&stage_events, 1, MPI_INT, 0, comm);
@@ -775,12 +908,10 @@ RunReport run_ensemble(MPI_Comm comm, const RunOptions& o) {
         }
 
         const double t_rows = steady_seconds();
-        // Rows are buffered per chunk (at most `cap` rows, bounded in bytes) and written when the
-        // buffer is full or the chunk ends: a handful of independent writes per chunk.
-        const std::int64_t row_bytes = 8 * (L.d() + nS + 1 + L.T() * static_cast<std::int64_t>(L.series.size())) +
-                                       2 + static_cast<std::int64_t>(kReasonLength) +
-                                       (L.timeline > 0 ? 1 + static_cast<std::int64_t>(kPatternLength) + L.timeline : 0);
-        const std::int64_t cap = std::clamp<std::int64_t>((8 << 20) / row_bytes, 1, std::max<std::int64_t>(1, o.chunks.max_chunk));
+        // Rows are buffered per chunk (at most `cap` rows: 8 MB, or less to stay within
+        // --max-memory, preflight.hpp plan_memory) and written when the buffer is full or the
+        // chunk ends: a handful of independent writes per chunk.
+        const std::int64_t cap = pre.memory.buffer_rows;
         RowBlock block;
         std::vector<double> x(static_cast<std::size_t>(std::max<std::int64_t>(L.d(), 1)));
         std::vector<double> vals(static_cast<std::size_t>(nS));
@@ -814,7 +945,7 @@ RunReport run_ensemble(MPI_Comm comm, const RunOptions& o) {
                     for (std::int64_t j = 0; j < n; ++j) {
                         sampler.row(b0 + j, block.inputs.data() + j * L.d());
                         const bool failed = eval(block.inputs.data() + j * L.d(), block, j, rank);
-                        if (stager) stager->add(b0 + j, eval.events());
+                        if (stager) stage_or_explain(*stager, b0 + j, eval.events(), pre.peak_disk_bytes, rep.out);
                         block.count = j + 1;
                         if (failed) ++failed_rows;
                         if (sampler.counts_for_summary(b0 + j)) {
@@ -831,7 +962,7 @@ RunReport run_ensemble(MPI_Comm comm, const RunOptions& o) {
                     compute_seconds += MPI_Wtime() - tc;
                     seconds_since += MPI_Wtime() - tc;
                     // The block's event logs reach the kernel before its rows' status does.
-                    if (stager) stager->flush();
+                    if (stager) stage_or_explain(*stager, -1, {}, pre.peak_disk_bytes, rep.out);
                     pf.write(block);
                     if (rank == 0 && steady_seconds() - last_identity_check > 1.0) {
                         check_output_still_there(comm, rep.out, out_identity);
@@ -895,6 +1026,7 @@ RunReport run_ensemble(MPI_Comm comm, const RunOptions& o) {
     PostpassOptions po;
     po.exceed = scene.problem.outputs.exceed;
     po.level = scene.sensitivity.level;
+    po.block_bytes = pre.memory.postpass_block_bytes;
     if (!sampler.all_rows_count()) po.counts = [&sampler](std::int64_t i) { return sampler.counts_for_summary(i); };
     std::vector<int> my_scalars, my_series;
     for (int c = 0; c < nS; ++c)
@@ -925,17 +1057,18 @@ RunReport run_ensemble(MPI_Comm comm, const RunOptions& o) {
         gathered.resize(static_cast<std::size_t>(total));
     }
     MPI_Gatherv(packed.data(), len, MPI_CHAR, gathered.data(), lens.data(), displs.data(), MPI_CHAR, 0, comm);
+    std::vector<char>().swap(packed);  // memory: the series bands are held twice at most (preflight.hpp)
     MPI_Barrier(comm);  // every read-only handle is closed before rank 0 opens the file to write
 
     if (rank == 0) {
         try {
             std::vector<SummaryEntry> post;
             for (int r = 0; r < size; ++r) {
-                std::vector<char> part(gathered.begin() + displs[static_cast<std::size_t>(r)],
-                                       gathered.begin() + displs[static_cast<std::size_t>(r)] + lens[static_cast<std::size_t>(r)]);
-                auto es = unpack(part);
-                post.insert(post.end(), es.begin(), es.end());
+                auto es = unpack({gathered.data() + displs[static_cast<std::size_t>(r)],
+                                  static_cast<std::size_t>(lens[static_cast<std::size_t>(r)])});
+                post.insert(post.end(), std::make_move_iterator(es.begin()), std::make_move_iterator(es.end()));
             }
+            std::vector<char>().swap(gathered);
             if (monitor) {
                 const auto conv = monitor->entries();
                 post.insert(post.end(), conv.begin(), conv.end());
@@ -950,12 +1083,15 @@ RunReport run_ensemble(MPI_Comm comm, const RunOptions& o) {
             std::error_code ec;
             fs::remove(work, ec);
             try {
+                const std::int64_t reserve = finish_bytes_estimate(rep.out, L, post, stage_events != 0);
                 if (!fs::copy_file(rep.out, work, fs::copy_options::overwrite_existing, ec))
                     throw std::runtime_error(fmt::format(
-                        "not enough space to finish {}: copying it for the final phase failed ({}); every row is in the "
-                        "file (complete = 0): free space and run again with --resume",
-                        rep.out, ec.message()));
-                reserve_for_finish(work, rep.out, finish_bytes_estimate(rep.out, L, post, stage_events != 0));
+                        "not enough space to finish {}: copying it for the final phase failed ({}); the final phase needs {} "
+                        "(a copy of the file and {} beside it), {} are free; every row is in the file (complete = 0): free "
+                        "space and run again with --resume",
+                        rep.out, ec.message(), format_bytes(static_cast<double>(fs::file_size(rep.out, ec) + reserve)),
+                        format_bytes(static_cast<double>(reserve)), format_bytes(static_cast<double>(free_space(rep.out)))));
+                reserve_for_finish(work, rep.out, reserve);
                 finish_file(work, rep.out, L, acc, post, test_model, po.level, size, MPI_Wtime() - t_start,
                             stage_events != 0, rep, scene);
                 fs::rename(work, rep.out);

@@ -718,7 +718,7 @@ void write_effects_json(JsonWriter& w, const model::Effects& e) {
     w.end_object();
 }
 
-void write_scene_json(JsonWriter& w, const Scene& s) {
+void write_scene_json(JsonWriter& w, const Scene& s, bool close_object) {
     const auto secs = effective_sections(s);
     auto find = [&](const std::string& name) -> const Section* {
         for (const auto& sec : secs)
@@ -776,7 +776,7 @@ void write_scene_json(JsonWriter& w, const Scene& s) {
     if (const Section* r = find("regime")) section_json(w, *r);
     else w.null();
     write_physical_json(w, s);  // physical, scales, units (null without [physical])
-    w.end_object();
+    if (close_object) w.end_object();
 }
 
 const std::vector<KeyDoc>& scene_key_docs() {

@@ -17,6 +17,7 @@
 #include <cstdint>
 #include <functional>
 #include <map>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -69,7 +70,7 @@ std::vector<SummaryEntry> postpass(hid_t f, const Layout& layout, const std::vec
 
 /// Wire format for sending entries to rank 0.
 std::vector<char> pack(const std::vector<SummaryEntry>& e);
-std::vector<SummaryEntry> unpack(const std::vector<char>& buf);
+std::vector<SummaryEntry> unpack(std::span<const char> buf);
 /// Write entries (replacing datasets that exist), leaving out every entry that is not finite().
 /// Returns the number of entries left out.
 std::size_t write_entries(hid_t f, const std::vector<SummaryEntry>& e);

@@ -43,6 +43,14 @@ struct RunOptions {
     std::int64_t events_cap = kDefaultEventsCap;
     /// --events-cap given on the command line; without it a resumed run takes the file's cap.
     bool events_cap_given = false;
+    /// Pre-flight (issue 19, preflight.hpp): the run is refused (ConfigError, nothing written) when
+    /// its peak disk use exceeds min(max_output, 0.9 × the free space), unless allow_large; and
+    /// when one sample cannot fit in max_memory bytes per rank, which otherwise sizes the row
+    /// buffers and the post-pass blocks. 0: no --max-output; max_memory 0: a quarter of the
+    /// machine's memory divided by the ranks on the node.
+    std::int64_t max_output = 0;
+    bool allow_large = false;
+    std::int64_t max_memory = 0;
 };
 
 /// What a run did (significant on rank 0; the per-rank vectors are gathered there).

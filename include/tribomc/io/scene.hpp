@@ -101,7 +101,8 @@ void write_params_json(JsonWriter& w, const model::Params& p);
 void write_effects_json(JsonWriter& w, const model::Effects& e);
 /// The `check --json` object: scene, kind, params, effects, effects_explicit, solver, classify,
 /// outputs, uncertain (list, in order), correlation, design (with runs and target), sensitivity, regime.
-void write_scene_json(JsonWriter& w, const Scene& s);
+/// close_object false: the object is left open for the caller's members (check's `preflight`).
+void write_scene_json(JsonWriter& w, const Scene& s, bool close_object = true);
 
 // ---- key documentation -------------------------------------------------------------------------
 
