@@ -33,6 +33,7 @@ struct CheckArgs {
     int ranks = 0;                    // --ranks (0: this machine's cores)
     std::string max_output, max_memory;
     std::int64_t events_cap = ens::kDefaultEventsCap;
+    bool datasets = false;            // --datasets: list every dataset of the estimate
 };
 
 ens::Preflight run_preflight(const tribomc::io::Scene& s, const CheckArgs& a) {
@@ -77,7 +78,9 @@ void run_check(const CheckArgs& a) {
             std::printf(" in the first batch, up to %lld with [design.target]",
                         tribomc::io::planned_runs(s) / std::max(1L, s.design.samples) * last);
         }
-        std::printf("\n%s\n", ens::preflight_text(pre).c_str());
+        std::printf("\n%s", ens::preflight_text(pre).c_str());
+        if (a.datasets) std::printf("%s", ens::datasets_text(pre).c_str());
+        std::printf("\n");
         std::printf("%s", tribomc::io::effective_toml(s).c_str());
     }
     std::fflush(stdout);
@@ -105,6 +108,7 @@ const tribomc::cli::Registrar reg(10, [](CLI::App& app) {
     cmd->add_option("--max-memory", args.max_memory, "as tribomc run --max-memory (per rank, e.g. 4GB)");
     cmd->add_option("--events-cap", args.events_cap, "as tribomc run --events-cap (events stored per sample)")
         ->check(CLI::Range(std::int64_t{0}, std::int64_t{1} << 40));
+    cmd->add_flag("--datasets", args.datasets, "also list every dataset of the expected result file with its size");
     cmd->callback([] { run_check(args); });
 });
 

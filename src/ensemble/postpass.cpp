@@ -157,10 +157,10 @@ std::vector<SummaryEntry> postpass(hid_t f, const Layout& L, const std::vector<i
             }
         }
         const std::string base = "summary/series/" + name + "/";
-        out.push_back(SummaryEntry::doubles(base + "mean", mean));
-        out.push_back(SummaryEntry::doubles(base + "std", sd));
+        out.push_back(SummaryEntry::doubles(base + "mean", std::move(mean)));
+        out.push_back(SummaryEntry::doubles(base + "std", std::move(sd)));
         out.push_back(SummaryEntry::doubles(base + "quantile_levels", levels));
-        out.push_back(SummaryEntry::doubles(base + "quantiles", q, {levels.size(), static_cast<hsize_t>(T)}));
+        out.push_back(SummaryEntry::doubles(base + "quantiles", std::move(q), {levels.size(), static_cast<hsize_t>(T)}));
     }
 
     // The motion statistics (motion_summary.hpp): one item, with scalar column 0.
@@ -210,7 +210,15 @@ T get(std::span<const char> b, std::size_t& pos) {
 }  // namespace
 
 std::vector<char> pack(const std::vector<SummaryEntry>& es) {
+    // Sized first: growing by doubling would hold up to three times the entries at once (long
+    // series bands are the largest thing a rank holds after its rows, preflight.hpp).
+    std::size_t bytes = 8;
+    for (const auto& e : es) {
+        bytes += 8 + e.path.size() + 1 + 8 + 8 * e.shape.size() + 8 + 8 * (e.d.size() + e.i.size());
+        for (const auto& x : e.s) bytes += 8 + x.size();
+    }
     std::vector<char> b;
+    b.reserve(bytes);
     put<std::uint64_t>(b, es.size());
     for (const auto& e : es) {
         put<std::uint64_t>(b, e.path.size());

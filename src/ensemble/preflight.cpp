@@ -54,6 +54,7 @@ struct Sizes {
     std::array<std::int64_t, kPartCount> parts{};
     std::int64_t created = 0;  // phase 1 alone
     std::int64_t entries = 0, entry_bytes = 0;  // what the final phase writes
+    std::vector<DatasetSize> datasets;
 };
 
 Sizes file_sizes(const io::Scene& s, const Layout& L, const Pilot* p, bool at_cap) {
@@ -70,10 +71,14 @@ Sizes file_sizes(const io::Scene& s, const Layout& L, const Pilot* p, bool at_ca
     // Root: superblock, root group, attributes; the scene text is a string in the global heap.
     add("", Part::Rows, kFileFixedBytes + 16 + (static_cast<std::int64_t>(s.text.size()) + 7) / 8 * 8, true);
     if (L.events) add("events/", Part::Events, 0, true);  // the group and its cap, made in phase 1
-    for (const DatasetSpec& d : row_datasets(L)) add(d.path, d.part, stored_bytes(d), true);
+    for (const DatasetSpec& d : row_datasets(L)) {
+        add(d.path, d.part, stored_bytes(d), true);
+        z.datasets.push_back({d.path, d.part, d.dims, stored_bytes(d), false});
+    }
     for (const FinishDataset& f : finish_datasets(s, L, p, at_cap)) {
         add(f.spec.path, f.spec.part, (f.new_dataset ? stored_bytes(f.spec) : 0) + f.heap_bytes, false);
         if (!f.new_dataset) continue;
+        z.datasets.push_back({f.spec.path, f.spec.part, f.spec.dims, stored_bytes(f.spec) + f.heap_bytes, true});
         ++z.entries;
         z.entry_bytes += element_count(f.spec.dims) * static_cast<std::int64_t>(element_bytes(f.spec));
     }
@@ -191,6 +196,7 @@ Preflight preflight(const io::Scene& s, const Layout& L, const Pilot* p, const P
     r.ranks = std::max(1, o.ranks);
     const Sizes z = file_sizes(s, L, p, false), zmax = file_sizes(s, L, p, true);
     r.parts = z.parts;
+    r.datasets = z.datasets;
     r.file_bytes = sum(z.parts);
     r.file_bytes_max = sum(zmax.parts);
     r.created_bytes = z.created;

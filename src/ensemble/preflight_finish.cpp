@@ -155,8 +155,9 @@ void summary_part(Builder& b, const io::Scene& s, const Layout& L, const Pilot* 
         b.f64("summary/orbit/probability_ci", {kClasses, 2});
         for (int k = 0; k < kClasses; ++k) {
             if (k == kFailed || !class_present(p, k)) continue;
+            const std::string cls = solver::to_string(static_cast<solver::OrbitClass>(k));
             for (const auto& sc : L.scalars) {
-                const std::string base = std::string("summary/conditional/") + solver::to_string(static_cast<solver::OrbitClass>(k)) + "/" + sc + "/";
+                const std::string base = "summary/conditional/" + cls + "/" + sc + "/";
                 b.f64(base + "mean", 1);
                 b.f64(base + "std", 1);
                 b.i64(base + "n", 1);
@@ -182,7 +183,7 @@ void summary_part(Builder& b, const io::Scene& s, const Layout& L, const Pilot* 
 
 // One /sensitivity/<output>/ group (sensitivity_pass.cpp sensitivity_entries).
 void sensitivity_output(Builder& b, const io::Scene& s, const std::string& out, const std::vector<std::string>& names,
-                        bool varies) {
+                        bool varies, std::int64_t corr_rows) {
     const std::string base = "sensitivity/" + out + "/";
     const auto d = static_cast<hsize_t>(s.uncertain.size()), dv = static_cast<hsize_t>(names.size());
     b.strings(base + "names", names);
@@ -204,16 +205,19 @@ void sensitivity_output(Builder& b, const io::Scene& s, const std::string& out, 
             for (const char* x : {"mu_star", "mu", "sigma"}) b.f64(base + x, d);
         b.i64(base + "morris_n", d);
     }
+    // PRCC needs more rows than inputs + 1 (uq::prcc); whether a regression is exactly determined
+    // (an output that is a function of one input) only the data can tell: not estimated.
+    const bool prcc = varies && corr_rows > static_cast<std::int64_t>(dv) + 1;
+    for (const char* x : {"spearman", "prcc"}) {
+        if (!varies || (!prcc && std::string(x) == "prcc")) continue;
+        b.f64(base + x, dv);
+        b.f64(base + x + "_ci", {dv, 2});
+    }
     if (varies) {
-        for (const char* x : {"spearman", "prcc"}) {
-            b.f64(base + x, dv);
-            b.f64(base + x + "_ci", {dv, 2});
-        }
         b.i64(base + "ranking", dv);
         b.text(base + "ranking_method", 1, 8);
-    } else {
-        b.text(base + "undefined", 4, 80);  // "method: reason" lines
     }
+    if (!prcc) b.text(base + "undefined", 4, 80);  // "method: reason" lines
     b.i64(base + "correlation_n", 1);
 }
 
@@ -229,10 +233,13 @@ void sensitivity_part(Builder& b, const io::Scene& s, const Layout& L, const Pil
             if (swept < names.size()) names.resize(swept);
         }
         const std::vector<std::string>& listed = s.sensitivity.outputs;
+        // Rows of the rank correlations: draws of the input distribution (saltelli: the A and B
+        // blocks), every row of a Morris design.
+        const std::int64_t corr_rows = s.design.kind == uq::DesignKind::Saltelli ? 2 * L.n / (L.d() + 2) : L.n;
         for (std::size_t c = 0; c < L.scalars.size(); ++c) {
             const std::string& out = L.scalars[c];
             if (!listed.empty() && std::find(listed.begin(), listed.end(), out) == listed.end()) continue;
-            sensitivity_output(b, s, out, names, column(p, c, L.n).varies);
+            sensitivity_output(b, s, out, names, column(p, c, L.n).varies, corr_rows);
         }
         for (int k = 0; bush && k < kClasses; ++k) {
             if (k == kFailed) continue;
@@ -242,7 +249,7 @@ void sensitivity_part(Builder& b, const io::Scene& s, const Layout& L, const Pil
             std::int64_t ok = 0;
             if (p) for (std::int64_t c : p->class_counts) ok += c;
             const bool varies = !p || (class_present(p, k) && p->class_counts[static_cast<std::size_t>(k)] < ok);
-            if (listed.empty() ? varies : named) sensitivity_output(b, s, name, names, varies);
+            if (listed.empty() ? varies : named) sensitivity_output(b, s, name, names, varies, corr_rows);
         }
     }
     if (s.regime && bush) {

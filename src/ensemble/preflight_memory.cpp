@@ -23,7 +23,9 @@ constexpr std::int64_t kBaselineBytes = 40'000'000;
 constexpr std::int64_t kEventBytes = 32;                  // sizeof(solver::Event)
 constexpr std::int64_t kRowBufferBytes = 8 << 20;         // rows buffered per write when memory allows
 constexpr std::int64_t kPostpassBlockBytes = 32 << 20;    // PostpassOptions::block_bytes
-constexpr std::int64_t kFinishBytes = 16 << 20;           // rank 0's final phase: a block of reasons, event chunks
+// Rank 0's final phase: a block of up to 65536 reasons (fixed text, strings, pointers) and, with
+// events, the staging index (16 B per sample) and a chunk of 65536 events in flight.
+constexpr std::int64_t kFinishReasonBlock = 1 << 16, kFinishBytesPerReason = 160, kFinishEventsBytes = 4 << 20;
 
 // One row in a RowBlock (result_file.hpp): inputs, scalars, timing, series, status and orbit,
 // the reason's text, and the motion datasets' settled flag, pattern and timeline.
@@ -84,7 +86,7 @@ Model model(const io::Scene& s, const Layout& L, const Pilot* p, int ranks) {
     m.entries_own = ns > 0 ? m.entries_all * ((ns + R - 1) / R) / ns : m.entries_all;
     // The analysis pass: the inputs table twice, status, orbit, the output and rank copies.
     m.analysis = 8 * m.N * (4 * d + 6);
-    m.finish = kFinishBytes + (L.events ? 16 * m.N : 0);
+    m.finish = std::min(m.N, kFinishReasonBlock) * kFinishBytesPerReason + (L.events ? 16 * m.N + kFinishEventsBytes : 0);
     return m;
 }
 

@@ -59,6 +59,17 @@ std::string preflight_text(const Preflight& p) {
     return t;
 }
 
+std::string datasets_text(const Preflight& p) {
+    std::string t = "# datasets of the expected result file: part, path, shape, bytes (data, header, strings), phase\n";
+    for (const DatasetSize& d : p.datasets) {
+        std::string shape;
+        for (std::size_t i = 0; i < d.dims.size(); ++i) shape += fmt::format("{}{}", i ? "x" : "", d.dims[i]);
+        t += fmt::format("#   {:<11} {:<48} {:>14} {:>10}  {}\n", to_string(d.part), d.path, shape.empty() ? "-" : shape,
+                         B(d.bytes), d.final_phase ? "final phase" : "created");
+    }
+    return t;
+}
+
 void write_preflight_json(io::JsonWriter& w, const Preflight& p) {
     w.field("file_bytes", p.file_bytes);
     w.field("file_bytes_max", p.file_bytes_max);

@@ -430,18 +430,49 @@ Preflight preflight_run(const io::Scene& scene, const Layout& L, const RunOption
     return p;
 }
 
-/// Stage a sample's event log (sample < 0: flush); a failing write (a full disk) says how much
-/// space the run needs and that --resume finishes it.
-void stage_or_explain(EventStager& st, std::int64_t sample, const std::vector<solver::Event>& events,
-                      std::int64_t peak_bytes, const std::string& out) {
+/// True when an error message names a full disk or a file-size or quota limit.
+bool out_of_space(const std::string& what) {
+    for (int e : {ENOSPC, EFBIG, EDQUOT})
+        if (what.find(std::strerror(e)) != std::string::npos) return true;
+    return false;
+}
+
+/// A write that fails while the rows are computed (a full disk) cannot be unwound: the other ranks
+/// are inside the scheduler or the file's collective close, so leaving through destructors would
+/// hang them. The failing rank says why and ends the job (MPI_Abort, exit 1), as a kill would; the
+/// rows written so far are intact and --resume computes the rest (a torn event record included).
+[[noreturn]] void abort_rows(MPI_Comm comm, const std::string& what, std::int64_t peak_bytes, const std::string& out) {
+    std::string msg = what;
+    if (out_of_space(what))
+        msg += fmt::format(": not enough space for {}: the run needs {} at its peak (pre-flight estimate), {} are free: "
+                           "free space and run again with --resume (finished rows are kept)",
+                           out, format_bytes(static_cast<double>(peak_bytes)),
+                           format_bytes(static_cast<double>(free_space(out))));
+    const int rank = rank_of(comm);
+    if (rank == 0) std::fprintf(stderr, "error: %s\n", msg.c_str());
+    else std::fprintf(stderr, "error (rank %d): %s\n", rank, msg.c_str());
+    std::fflush(stderr);
+    MPI_Abort(comm, 1);
+    std::abort();  // MPI_Abort does not return
+}
+
+/// Stage a sample's event log (sample < 0: flush), or end the job saying why (abort_rows).
+void stage_or_abort(MPI_Comm comm, EventStager& st, std::int64_t sample, const std::vector<solver::Event>& events,
+                    std::int64_t peak_bytes, const std::string& out) {
     try {
         if (sample >= 0) st.add(sample, events);
         else st.flush();
     } catch (const std::exception& e) {
-        throw std::runtime_error(fmt::format("{}: not enough space for the event logs of {}? the run needs about {} at its "
-                                             "peak, {} are free: free space and run again with --resume (finished rows are kept)",
-                                             e.what(), out, format_bytes(static_cast<double>(peak_bytes)),
-                                             format_bytes(static_cast<double>(free_space(out)))));
+        abort_rows(comm, std::string("writing the event logs: ") + e.what(), peak_bytes, out);
+    }
+}
+
+/// Write a block of rows, or end the job saying why (abort_rows).
+void write_or_abort(MPI_Comm comm, ParallelFile& pf, const RowBlock& b, std::int64_t peak_bytes, const std::string& out) {
+    try {
+        pf.write(b);
+    } catch (const std::exception& e) {
+        abort_rows(comm, e.what(), peak_bytes, out);
     }
 }
 
@@ -479,7 +510,7 @@ void reserve_for_finish(const std::string& path, const std::string& out, std::in
         ::close(fd);
         throw std::runtime_error(fmt::format(
             "not enough space to finish {}: reserving {:.3g} MB for /samples/reason, /events and /summary failed ({}); "
-            "the final phase needs {} more ({} free): every row is in the file (complete = 0): free space and run "
+            "the final phase needs {} more, {} are free: every row is in the file (complete = 0): free space and run "
             "again with --resume",
             out, static_cast<double>(bytes) / 1e6, std::strerror(rc), format_bytes(static_cast<double>(bytes)),
             format_bytes(static_cast<double>(free_space(path)))));
@@ -819,11 +850,13 @@ RunReport run_ensemble(MPI_Comm comm, const RunOptions& o) {
                 try {
                     create_result_file(rep.out, L, meta);
                 } catch (const io::H5Error& e) {
-                    throw std::runtime_error(fmt::format("{}: not enough space to create {}? it needs {} as created ({} at the run's "
-                                                         "peak), {} free on its filesystem",
-                                                         e.what(), rep.out, format_bytes(static_cast<double>(pre.created_bytes)),
-                                                         format_bytes(static_cast<double>(pre.peak_disk_bytes)),
-                                                         format_bytes(static_cast<double>(free_space(rep.out)))));
+                    if (!out_of_space(e.what())) throw;
+                    throw std::runtime_error(fmt::format(
+                        "{}: the result file needs {} as created and the run {} at its peak, {} are free on its filesystem: "
+                        "free space and run again",
+                        e.what(), format_bytes(static_cast<double>(pre.created_bytes)),
+                        format_bytes(static_cast<double>(pre.peak_disk_bytes)),
+                        format_bytes(static_cast<double>(free_space(rep.out)))));
                 }
                 todo = IntervalSet::range(L.n);
             }
@@ -945,7 +978,7 @@ RunReport run_ensemble(MPI_Comm comm, const RunOptions& o) {
                     for (std::int64_t j = 0; j < n; ++j) {
                         sampler.row(b0 + j, block.inputs.data() + j * L.d());
                         const bool failed = eval(block.inputs.data() + j * L.d(), block, j, rank);
-                        if (stager) stage_or_explain(*stager, b0 + j, eval.events(), pre.peak_disk_bytes, rep.out);
+                        if (stager) stage_or_abort(comm, *stager, b0 + j, eval.events(), pre.peak_disk_bytes, rep.out);
                         block.count = j + 1;
                         if (failed) ++failed_rows;
                         if (sampler.counts_for_summary(b0 + j)) {
@@ -962,8 +995,8 @@ RunReport run_ensemble(MPI_Comm comm, const RunOptions& o) {
                     compute_seconds += MPI_Wtime() - tc;
                     seconds_since += MPI_Wtime() - tc;
                     // The block's event logs reach the kernel before its rows' status does.
-                    if (stager) stage_or_explain(*stager, -1, {}, pre.peak_disk_bytes, rep.out);
-                    pf.write(block);
+                    if (stager) stage_or_abort(comm, *stager, -1, {}, pre.peak_disk_bytes, rep.out);
+                    write_or_abort(comm, pf, block, pre.peak_disk_bytes, rep.out);
                     if (rank == 0 && steady_seconds() - last_identity_check > 1.0) {
                         check_output_still_there(comm, rep.out, out_identity);
                         last_identity_check = steady_seconds();
@@ -1086,11 +1119,12 @@ RunReport run_ensemble(MPI_Comm comm, const RunOptions& o) {
                 const std::int64_t reserve = finish_bytes_estimate(rep.out, L, post, stage_events != 0);
                 if (!fs::copy_file(rep.out, work, fs::copy_options::overwrite_existing, ec))
                     throw std::runtime_error(fmt::format(
-                        "not enough space to finish {}: copying it for the final phase failed ({}); the final phase needs {} "
-                        "(a copy of the file and {} beside it), {} are free; every row is in the file (complete = 0): free "
-                        "space and run again with --resume",
+                        "not enough space to finish {}: copying it for the final phase failed ({}); the final phase "
+                        "needs {} (a copy of the file and {} beside it), {} are free; every row is in the file "
+                        "(complete = 0): free space and run again with --resume",
                         rep.out, ec.message(), format_bytes(static_cast<double>(fs::file_size(rep.out, ec) + reserve)),
-                        format_bytes(static_cast<double>(reserve)), format_bytes(static_cast<double>(free_space(rep.out)))));
+                        format_bytes(static_cast<double>(reserve)),
+                        format_bytes(static_cast<double>(free_space(rep.out)))));
                 reserve_for_finish(work, rep.out, reserve);
                 finish_file(work, rep.out, L, acc, post, test_model, po.level, size, MPI_Wtime() - t_start,
                             stage_events != 0, rep, scene);

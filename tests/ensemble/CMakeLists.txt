@@ -139,3 +139,16 @@ add_test(NAME "motion: timeline, settled counts and survival equal numpy on /sam
                  ${CMAKE_CURRENT_BINARY_DIR}/motion)
 set_tests_properties("motion: timeline, settled counts and survival equal numpy on /samples; older files still open"
                      PROPERTIES ENVIRONMENT "${TRIBOMC_TEST_ENV}" TIMEOUT 120)
+
+# Pre-flight (issue 19; docs/preflight.md): check's estimate against real files, the 20 TB scene
+# refused with nothing written, --max-output and --allow-large, the memory bound measured per rank.
+set(_pf_sizes "check's size estimate is within 10 % of the file on five scenes, every dataset listed")
+set(_pf_refuse "the 20 TB scene is refused with exit 2 and its file never passes 1 MB")
+set(_pf_allow-large "a tiny --max-output refuses a run, --allow-large lets it finish")
+set(_pf_memory "peak RSS per rank stays under --max-memory with long series")
+foreach(mode sizes refuse allow-large memory)
+  add_test(NAME "preflight: ${_pf_${mode}}"
+           COMMAND ${_py3} ${CMAKE_CURRENT_SOURCE_DIR}/check_preflight.py $<TARGET_FILE:tribomc> ${CMAKE_SOURCE_DIR}
+                   ${CMAKE_CURRENT_BINARY_DIR}/preflight_${mode} ${mode})
+  set_tests_properties("preflight: ${_pf_${mode}}" PROPERTIES ENVIRONMENT "${TRIBOMC_TEST_ENV}" TIMEOUT 300 LABELS mpi)
+endforeach()

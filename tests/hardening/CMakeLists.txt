@@ -31,7 +31,7 @@ set_tests_properties("hardening: no NaN or inf reaches /summary or /sensitivity 
 
 # Faults during a 2-rank run: a full disk (ulimit -f, SIGXFSZ ignored) while the file is created
 # and during the final phase, the output folder removed mid-run, and an error on one rank only.
-foreach(mode disk-create disk-finish vanished one-rank)
+foreach(mode disk-create disk-finish disk-events vanished one-rank)
   add_test(NAME "hardening: fault ${mode} ends a 2-rank run with a clear message and a non-zero exit"
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/faults.sh $<TARGET_FILE:tribomc>
                    ${CMAKE_CURRENT_SOURCE_DIR}/scenes/disk.toml ${CMAKE_CURRENT_BINARY_DIR}/fault_${mode} ${mode})

@@ -7,6 +7,8 @@
 #                   fails with EFBIG instead of killing the rank) is full while the result file is
 #                   being created;
 # MODE disk-finish  it fills up after the rows, during the final serial phase (reasons, /summary);
+# MODE disk-events  it fills up while the rows are computed, with the ranks' event staging files
+#                   (outputs.events on, long horizons: the logs outgrow the result file);
 # MODE vanished     the output folder is removed while the rows are being computed;
 # MODE one-rank     a bad --set on one rank only (MPMD launch): that rank's message is printed
 #                   once, marked with its rank, and the job ends with exit 2.
@@ -44,28 +46,49 @@ run_limited() {  # KiB OUT [ARGS...]
 }
 h5attr() { /usr/bin/python3 -c "import h5py,sys; print(int(h5py.File(sys.argv[1],'r').attrs[sys.argv[2]]))" "$@" 2>/dev/null; }
 
+# disk-events: 600 samples to tau = 400, ~400 events each: each rank stages ~3 MB of event logs
+# beside a result file of well under 1 MB as created.
+extra=()
+[ "$mode" = disk-events ] && extra=(--set outputs.events=true --set solver.horizon=400 --set design.samples=600)
 case $mode in
-disk-create | disk-finish)
-  mpirun -q -n 2 "$bin" run "$scene" --out ref.h5 --quiet || { fail "reference run"; finish; }
+disk-create | disk-finish | disk-events)
+  mpirun -q -n 2 "$bin" run "$scene" --out ref.h5 --quiet "${extra[@]}" || { fail "reference run"; finish; }
   size=$(stat -c %s ref.h5)
-  if [ "$mode" = disk-create ]; then kib=$((size / 1024 / 4)); else kib=$((size / 1024 - 32)); fi
+  case $mode in
+  disk-create) kib=$((size / 1024 / 4)) ;;
+  disk-finish) kib=$((size / 1024 - 32)) ;;
+  disk-events) kib=1536 ;;
+  esac
   echo "reference file $size bytes; limit $kib KiB"
-  run_limited "$kib" full.h5 2>err.txt
+  run_limited "$kib" full.h5 "${extra[@]}" 2>err.txt
   rc=$?
   echo "--- stderr of the run on a full disk (exit $rc):"; cat err.txt; echo "---"
   if [ "$rc" -ne 0 ] && [ "$rc" -lt 128 ]; then ok "non-zero exit ($rc), not a signal"; else fail "exit $rc: expected 1..127"; fi
   grep -q "full.h5" err.txt && ok "the message names the file" || fail "the message names the file"
   grep -qiE "File too large|No space left|disk (is )?full|out of space" err.txt && ok "the message names the cause" ||
     fail "the message names the cause"
-  [ "$(grep -c . err.txt)" -eq 1 ] && ok "one message, not one per rank" || fail "one message, not one per rank"
+  if [ "$mode" = disk-events ]; then
+    # Each rank meets the full disk with its own staging file: the first to meet it says so and
+    # ends the job (run.cpp abort_rows); another may say it too before the job ends.
+    grep -q "event logs" err.txt && ok "the message says the event logs did not fit" || fail "the message says the event logs did not fit"
+    [ "$(grep -c . err.txt)" -le 2 ] && ok "at most one message per rank" || fail "at most one message per rank"
+  else
+    [ "$(grep -c . err.txt)" -eq 1 ] && ok "one message, not one per rank" || fail "one message, not one per rank"
+  fi
+  # Issue 19: the message names the space the run needs and the space that is free.
+  grep -qE "needs [0-9.]+ [kMGT]?B.* [0-9.]+ [kMGT]?B (are )?free" err.txt && ok "the message names the space needed and free" ||
+    fail "the message names the space needed and free"
   if [ "$mode" = disk-create ]; then
     [ ! -e full.h5.tmp ] && ok "no half-created full.h5.tmp left" || fail "no half-created full.h5.tmp left"
+  elif [ "$mode" = disk-events ]; then
+    [ -e full.h5 ] && [ "$(h5attr full.h5 complete)" = 0 ] && ok "the file is there, complete = 0" ||
+      fail "the file is there, complete = 0"
   else
     [ -e full.h5 ] && [ "$(h5attr full.h5 complete)" = 0 ] && ok "the file is there, complete = 0" ||
       fail "the file is there, complete = 0"
   fi
   # Space freed: --resume must finish the job and give the undisturbed run's rows.
-  mpirun -q -n 2 "$bin" run "$scene" --out full.h5 --resume --quiet 2>err2.txt
+  mpirun -q -n 2 "$bin" run "$scene" --out full.h5 --resume --quiet "${extra[@]}" 2>err2.txt
   rc=$?
   if [ "$rc" -eq 0 ] && [ "$(h5attr full.h5 complete)" = 1 ] &&
      /usr/bin/python3 "$cmp_h5" ref.h5 full.h5 --expect-complete >cmp.txt 2>&1; then

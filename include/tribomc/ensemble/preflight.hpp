@@ -110,6 +110,15 @@ struct PreflightOptions {
     bool time = false;               // estimate the wall time from the pilot
 };
 
+/// One dataset of the estimate (check --datasets): where, its part, its shape, its bytes.
+struct DatasetSize {
+    std::string path;
+    Part part = Part::Rows;
+    std::vector<hsize_t> dims;
+    std::int64_t bytes = 0;
+    bool final_phase = false;  // written by the final phase (else created in phase 1)
+};
+
 struct Preflight {
     std::array<std::int64_t, kPartCount> parts{};  // the expected final file, by part
     std::int64_t file_bytes = 0;       // expected final size
@@ -135,6 +144,7 @@ struct Preflight {
     double seconds_lo = NAN, seconds_hi = NAN;
     double sample_seconds = NAN;       // pilot mean per sample
     std::string driver;                // "KEY = VALUE" of the key that drives the size most
+    std::vector<DatasetSize> datasets; // every dataset of the expected file
 };
 
 /// The whole estimate. `pilot` may be null (sizes then take the upper estimates above).
@@ -156,6 +166,8 @@ std::int64_t parse_size(const std::string& text, const std::string& option);
 
 /// The pre-flight block as `#` comment lines (check's text output stays valid TOML).
 std::string preflight_text(const Preflight& p);
+/// Every dataset of the estimate, one line each: part, path, shape, bytes (check --datasets).
+std::string datasets_text(const Preflight& p);
 /// The block as the members of a JSON object (the caller opens and closes it).
 void write_preflight_json(io::JsonWriter& w, const Preflight& p);
 
