@@ -16,6 +16,7 @@
 
 #include <fmt/format.h>
 
+#include "tribomc/ensemble/dataset_docs.hpp"
 #include "tribomc/model/errors.hpp"
 #include "tribomc/solver/result.hpp"
 
@@ -31,6 +32,9 @@ constexpr std::int64_t kDatasetHeaderBytes = 272;
 constexpr std::int64_t kGroupBytes = 1136;
 constexpr std::int64_t kChunkIndexBytes = 84;
 constexpr std::int64_t kFileFixedBytes = 8192;
+// A dataset's `units` and `description` (dataset_docs.hpp): their messages in its object header
+// (66 B for the two, measured), and each string in the global heap (heap_text).
+constexpr std::int64_t kDescribedHeaderBytes = 66, kAttributeBytes = 33;
 // Staging record of one sample: header 32 B, trailer 8 B, 26 B per event (events.hpp).
 constexpr std::int64_t kStagingRecordBytes = 40, kStagingEventBytes = 26;
 // The wall time's fixed parts (docs/preflight.md §4): MPI start-up, disk throughput assumed for
@@ -43,6 +47,23 @@ std::int64_t element_count(const std::vector<hsize_t>& dims) {
     std::int64_t n = 1;
     for (hsize_t x : dims) n *= static_cast<std::int64_t>(x);
     return n;
+}
+
+std::int64_t heap_text(std::size_t length) { return 16 + (static_cast<std::int64_t>(length) + 7) / 8 * 8; }
+
+// The attributes describe_datasets() writes on a dataset (none for a path its table lacks):
+// /inputs/values has one unit per column, a per-sample scale keeps a `unit` alias.
+std::int64_t attribute_bytes(const std::string& path, const Layout& L) {
+    const auto doc = dataset_doc("/" + path);
+    if (!doc) return 0;
+    std::int64_t b = kDescribedHeaderBytes + heap_text(doc->description.size());
+    if (path == "inputs/values" || path == "inputs_dimensionless/values") {
+        for (const auto& u : input_units(L.inputs)) b += heap_text(u.size());
+    } else {
+        b += heap_text(doc->units.size());
+    }
+    if (path.rfind("physical/scales/", 0) == 0) b += kAttributeBytes + heap_text(doc->units.size());
+    return b;
 }
 
 // Every folder of a dataset path ("summary/p_max/mean" → "summary", "summary/p_max").
@@ -69,16 +90,20 @@ Sizes file_sizes(const io::Scene& s, const Layout& L, const Pilot* p, bool at_ca
         if (phase1) z.created += bytes;
     };
     // Root: superblock, root group, attributes; the scene text is a string in the global heap.
-    add("", Part::Rows, kFileFixedBytes + 16 + (static_cast<std::int64_t>(s.text.size()) + 7) / 8 * 8, true);
+    add("", Part::Rows, kFileFixedBytes + heap_text(s.text.size()), true);
     if (L.events) add("events/", Part::Events, 0, true);  // the group and its cap, made in phase 1
     for (const DatasetSpec& d : row_datasets(L)) {
-        add(d.path, d.part, stored_bytes(d), true);
-        z.datasets.push_back({d.path, d.part, d.dims, stored_bytes(d), false});
+        const std::int64_t b = stored_bytes(d) + attribute_bytes(d.path, L);
+        add(d.path, d.part, b, true);
+        z.datasets.push_back({d.path, d.part, d.dims, b, false});
     }
     for (const FinishDataset& f : finish_datasets(s, L, p, at_cap)) {
-        add(f.spec.path, f.spec.part, (f.new_dataset ? stored_bytes(f.spec) : 0) + f.heap_bytes, false);
+        const std::int64_t b = f.new_dataset ? stored_bytes(f.spec) + attribute_bytes(f.spec.path, L) + f.heap_bytes
+                                             : f.heap_bytes;
+        add(f.spec.path, f.spec.part, b, f.phase1);
         if (!f.new_dataset) continue;
-        z.datasets.push_back({f.spec.path, f.spec.part, f.spec.dims, stored_bytes(f.spec) + f.heap_bytes, true});
+        z.datasets.push_back({f.spec.path, f.spec.part, f.spec.dims, b, !f.phase1});
+        if (f.phase1) continue;
         ++z.entries;
         z.entry_bytes += element_count(f.spec.dims) * static_cast<std::int64_t>(element_bytes(f.spec));
     }

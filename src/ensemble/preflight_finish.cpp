@@ -86,7 +86,28 @@ double stored_events(const Layout& L, const Pilot* p, bool at_cap) {
     return s / static_cast<double>(p->events.size());
 }
 
-// /samples/reason's text (run.cpp finish_file) and /inputs_dimensionless (physical_h5.cpp).
+// /design (design_h5.cpp), written while the file is created: where each row sits in a saltelli
+// or morris design.
+void design_part(Builder& b, const io::Scene& s, const Layout& L) {
+    b.part = Part::Rows;
+    const auto N = static_cast<hsize_t>(L.n);
+    const std::size_t first = b.v.size();
+    if (s.design.kind == uq::DesignKind::Saltelli) {
+        b.add("design/block", T::I8, {N});
+        b.i64("design/base", N);
+        b.add("design/replicate", T::I32, {N});
+        b.add("design/input", T::I32, {N});
+    } else if (s.design.kind == uq::DesignKind::Morris) {
+        b.i64("design/trajectory", N);
+        b.add("design/step", T::I32, {N});
+        b.add("design/input", T::I32, {N});
+        b.f64("design/delta", N);
+    }
+    for (std::size_t i = first; i < b.v.size(); ++i) b.v[i].phase1 = true;
+}
+
+// /samples/reason's text (run.cpp finish_file); /inputs_dimensionless and /physical/scales
+// (physical_h5.cpp).
 void rows_part(Builder& b, const io::Scene& s, const Layout& L, const Pilot* p) {
     b.part = Part::Rows;
     // Every row's reason is a heap object, the empty ones too (16 bytes).
@@ -102,7 +123,7 @@ void rows_part(Builder& b, const io::Scene& s, const Layout& L, const Pilot* p) 
     for (const auto& [name, value] : {std::pair{"t_star", sc->t_star}, {"P_star", sc->P_star}, {"T_star", sc->T_star},
                                       {"U0", sc->U0}, {"V_star", sc->V_star}, {"t_T", sc->t_T}, {"V0", sc->V0},
                                       {"f0", sc->f0}, {"Delta_phi", sc->Delta_phi}, {"E_star", sc->E_star}})
-        if (!std::isnan(value)) b.f64(std::string("inputs_dimensionless/") + name, static_cast<hsize_t>(L.n));
+        if (!std::isnan(value)) b.f64(std::string("physical/scales/") + name, static_cast<hsize_t>(L.n));
 }
 
 // /events (events.cpp assemble_events).
@@ -287,6 +308,7 @@ void sensitivity_part(Builder& b, const io::Scene& s, const Layout& L, const Pil
 
 std::vector<FinishDataset> finish_datasets(const io::Scene& s, const Layout& L, const Pilot* p, bool events_at_cap) {
     Builder b;
+    design_part(b, s, L);
     rows_part(b, s, L, p);
     events_part(b, L, p, events_at_cap);
     summary_part(b, s, L, p);

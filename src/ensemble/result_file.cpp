@@ -44,6 +44,11 @@ void create(hid_t f, const DatasetSpec& d) {
     switch (d.type) {
         case T::F64: io::create_dataset(f, d.path, H5T_IEEE_F64LE, d.dims, &kNaN, d.chunk); return;
         case T::I8: io::create_dataset(f, d.path, H5T_STD_I8LE, d.dims, &i8, d.chunk); return;
+        case T::I32: {
+            const auto i32 = static_cast<std::int32_t>(d.fill);
+            io::create_dataset(f, d.path, H5T_STD_I32LE, d.dims, &i32, d.chunk);
+            return;
+        }
         case T::I64: io::create_dataset(f, d.path, H5T_STD_I64LE, d.dims, &d.fill, d.chunk); return;
         case T::OrbitEnum: io::create_dataset(f, d.path, orbit_enum_type(), d.dims, &i8, d.chunk); return;
         case T::VlenString: io::create_dataset(f, d.path, io::vlen_string_type(), d.dims, nullptr, d.chunk); return;
@@ -70,6 +75,7 @@ std::size_t element_bytes(const DatasetSpec& d) {
     switch (d.type) {
         case T::F64: case T::I64: return 8;
         case T::I8: case T::OrbitEnum: return 1;
+        case T::I32: return 4;
         case T::VlenString: return 16;  // length (4) + global heap id (12)
         case T::FixedString: return d.string_length;
     }

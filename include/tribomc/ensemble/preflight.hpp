@@ -53,17 +53,20 @@ Pilot run_pilot(const io::Scene& scene, const PilotOptions& o);
 /// The layout `tribomc run` creates for the scene (defined in run.cpp).
 Layout scene_layout(const io::Scene& scene, std::int64_t events_cap);
 
-/// A dataset the final phase writes, for the estimate. `heap_bytes`: what its strings add to the
-/// file's global heap; `new_dataset` false: only heap bytes of a dataset phase 1 created.
+/// A dataset written by its own writer rather than from row_datasets, for the estimate.
+/// `heap_bytes`: what its strings add to the file's global heap; `new_dataset` false: only heap
+/// bytes of a dataset phase 1 created; `phase1`: written while the file is created (/design).
 struct FinishDataset {
     DatasetSpec spec;
     std::int64_t heap_bytes = 0;
     bool new_dataset = true;
+    bool phase1 = false;
 };
 
-/// The datasets the final phase adds, mirroring what it writes (run.cpp finish_file, postpass.cpp,
-/// sensitivity_pass.cpp, events.cpp, physical_h5.cpp; tests/ensemble/check_preflight.py checks
-/// every dataset of real files is listed here). Without a pilot every class counts as present and
+/// The datasets the other writers add, mirroring what they write: /design at creation
+/// (design_h5.cpp), then the final phase (run.cpp finish_file, postpass.cpp, sensitivity_pass.cpp,
+/// events.cpp, physical_h5.cpp); tests/ensemble/check_preflight.py checks that every dataset of
+/// real files is listed by row_datasets or here. Without a pilot every class counts as present and
 /// varying and every statistic as defined (an upper estimate). `events_at_cap`: every sample
 /// stores events_cap events (the largest /events can be).
 std::vector<FinishDataset> finish_datasets(const io::Scene& scene, const Layout& L, const Pilot* pilot,

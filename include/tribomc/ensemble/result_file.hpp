@@ -73,7 +73,7 @@ const char* to_string(Part p);
 /// NaN, integer ones with `fill`, strings are empty; `values` / `strings` (when set) are written
 /// at creation instead (they point into the Layout, which outlives the list).
 struct DatasetSpec {
-    enum class Type { F64, I8, I64, OrbitEnum, VlenString, FixedString };  // FixedString: string_length bytes
+    enum class Type { F64, I8, I32, I64, OrbitEnum, VlenString, FixedString };  // FixedString: string_length bytes
     std::string path;
     Type type = Type::F64;
     std::vector<hsize_t> dims;
