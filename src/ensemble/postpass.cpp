@@ -19,6 +19,11 @@ namespace tribomc::ensemble {
 
 namespace {
 constexpr std::int64_t kRowBlock = 1 << 16;  // rows per read of a 1-D column
+// Rows per read of a series block. HDF5 builds a selection for every chunk a read touches (about
+// 6.6 kB each, kept in its free lists afterwards): one read of all N rows of a {16, T}-chunked
+// series would hold N/16 of them at once (416 MB at N = 10^6, measured with heaptrack). In
+// pieces of 16384 rows it is 1024 chunks, ~7 MB (counted by the pre-flight, preflight_memory.cpp).
+constexpr std::int64_t kSeriesReadRows = 1 << 14;
 
 // The values of scalar `name` in SI of the rows with status 0 (the rows /summary counts), each
 // with its own scales (si_values.hpp).
@@ -143,7 +148,8 @@ std::vector<SummaryEntry> postpass(hid_t f, const Layout& L, const std::vector<i
         std::vector<double> col;
         for (std::int64_t t0 = 0; t0 < T; t0 += tb) {
             const std::int64_t nt = std::min(tb, T - t0);
-            io::read_block(ds, H5T_NATIVE_DOUBLE, 0, N, t0, nt, blk.data());
+            for (std::int64_t r0 = 0; r0 < N; r0 += kSeriesReadRows)
+                io::read_block(ds, H5T_NATIVE_DOUBLE, r0, std::min(kSeriesReadRows, N - r0), t0, nt, blk.data() + r0 * nt);
             for (std::int64_t t = 0; t < nt; ++t) {
                 col.clear();
                 for (std::int64_t r = 0; r < N; ++r)

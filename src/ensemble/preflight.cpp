@@ -1,6 +1,7 @@
-// The pre-flight estimate: sizes by part, peak disk use, free space, wall time (preflight.hpp;
-// docs/preflight.md §1, §2, §4). Memory is in preflight_memory.cpp, the final phase's datasets in
-// preflight_finish.cpp, the text and JSON views in preflight_report.cpp.
+// The pre-flight estimate: sizes by part, peak disk use, free space (preflight.hpp;
+// docs/preflight.md §1, §2). Memory is in preflight_memory.cpp, the wall time in
+// preflight_time.cpp, the final phase's datasets in preflight_finish.cpp, the text and JSON views
+// in preflight_report.cpp.
 #include "tribomc/ensemble/preflight.hpp"
 
 #include <sys/statvfs.h>
@@ -37,11 +38,6 @@ constexpr std::int64_t kFileFixedBytes = 8192;
 constexpr std::int64_t kDescribedHeaderBytes = 66, kAttributeBytes = 33;
 // Staging record of one sample: header 32 B, trailer 8 B, 26 B per event (events.hpp).
 constexpr std::int64_t kStagingRecordBytes = 40, kStagingEventBytes = 26;
-// The wall time's fixed parts (docs/preflight.md §4): MPI start-up, disk throughput assumed for
-// the file's writes and reads, and a rough cost per value of the post-pass statistics.
-constexpr double kStartupSeconds = 0.5;
-constexpr double kDiskBytesPerSecond = 500e6;
-constexpr double kPostpassSecondsPerValue = 5e-9;
 
 std::int64_t element_count(const std::vector<hsize_t>& dims) {
     std::int64_t n = 1;
@@ -149,36 +145,6 @@ std::string driver_key(const io::Scene& s, const Layout& L, const std::array<std
     }
 }
 
-struct TimeEstimate {
-    double mean = NAN, lo = NAN, hi = NAN, total = NAN, total_lo = NAN, total_hi = NAN;
-};
-
-TimeEstimate wall_time(const io::Scene& s, const Layout& L, const Pilot& p, std::int64_t file_bytes, int ranks) {
-    TimeEstimate t;
-    const auto n = static_cast<double>(p.seconds.size());
-    if (n < 1) return t;
-    double m = 0, v = 0;
-    for (double x : p.seconds) m += x;
-    m /= n;
-    for (double x : p.seconds) v += (x - m) * (x - m);
-    const double se = n > 1 ? std::sqrt(v / (n - 1) / n) : m;  // one sample: ±100 %
-    t.mean = m;
-    t.lo = std::max(*std::min_element(p.seconds.begin(), p.seconds.end()), m - 1.96 * se);
-    t.hi = m + 1.96 * se;
-    const double R = std::max(1, ranks), N = static_cast<double>(L.n);
-    // Writes: the fill at creation and the rows; the final phase copies the file; the post-pass reads it.
-    const double io = 4.0 * static_cast<double>(file_bytes) / kDiskBytesPerSecond;
-    const double outputs = static_cast<double>(s.sensitivity.outputs.empty() ? L.scalars.size() : s.sensitivity.outputs.size());
-    const double post = kPostpassSecondsPerValue * N *
-                        (static_cast<double>(L.scalars.size()) * 20.0 + outputs * std::max(1, s.sensitivity.bootstrap) +
-                         static_cast<double>(L.series.size() * static_cast<std::size_t>(L.T()))) / R;
-    const double fixed = kStartupSeconds + io + post;
-    t.total = fixed + N * t.mean / R;
-    t.total_lo = fixed + N * t.lo / R;
-    t.total_hi = fixed + N * t.hi / R;
-    return t;
-}
-
 }  // namespace
 
 std::int64_t stored_bytes(const DatasetSpec& d) {
@@ -255,13 +221,7 @@ Preflight preflight(const io::Scene& s, const Layout& L, const Pilot* p, const P
         r.memory = plan_memory(s, L, p, r.ranks, 0, o.max_chunk);
         r.memory.limit = limit;
     }
-    if (o.time && p) {
-        const TimeEstimate t = wall_time(s, L, *p, r.file_bytes, r.ranks);
-        r.sample_seconds = t.mean;
-        r.seconds = t.total;
-        r.seconds_lo = t.total_lo;
-        r.seconds_hi = t.total_hi;
-    }
+    if (o.time && p) estimate_time(s, L, *p, r);
     return r;
 }
 

@@ -23,6 +23,9 @@ constexpr std::int64_t kBaselineBytes = 40'000'000;
 constexpr std::int64_t kEventBytes = 32;                  // sizeof(solver::Event)
 constexpr std::int64_t kRowBufferBytes = 8 << 20;         // rows buffered per write when memory allows
 constexpr std::int64_t kPostpassBlockBytes = 32 << 20;    // PostpassOptions::block_bytes
+// A series read of the post-pass: 16384 rows at most (postpass.cpp), and HDF5's selection of each
+// 16-row chunk it touches, 6.6 kB (heaptrack: 416 MB for a read of 62500 chunks).
+constexpr std::int64_t kSeriesReadRows = 1 << 14, kHdf5BytesPerChunkRead = 6700;
 // Rank 0's final phase: a block of up to 65536 reasons (fixed text, strings, pointers) and, with
 // events, the staging index (16 B per sample) and a chunk of 65536 events in flight.
 constexpr std::int64_t kFinishReasonBlock = 1 << 16, kFinishBytesPerReason = 160, kFinishEventsBytes = 4 << 20;
@@ -51,9 +54,10 @@ struct Model {
     std::int64_t N = 0, baseline = 0, sample = 0, row = 0;
     std::int64_t entries_all = 0, entries_own = 0;  // post-pass entries: all ranks', rank 0's own
     std::int64_t analysis = 0, finish = 0;
+    std::int64_t hdf5_read = 0;  // HDF5's selections of one series read (postpass.cpp kSeriesReadRows)
     // What the post-pass's scan holds besides its series block: status, a column and its sorted
     // copy, the series column being reduced, this rank's entries.
-    std::int64_t scan_fixed() const { return 25 * N + entries_own; }
+    std::int64_t scan_fixed() const { return 25 * N + entries_own + hdf5_read; }
     // The post-pass peak (rank 0) with a series block of `block` bytes.
     std::int64_t postpass(std::int64_t block, std::int64_t T) const {
         const std::int64_t col = 8 * std::max<std::int64_t>(N, 1);
@@ -84,8 +88,10 @@ Model model(const io::Scene& s, const Layout& L, const Pilot* p, int ranks) {
     m.entries_all = ns * T * (Q + 2) * 8 + nS * 24 * 1024;  // series bands; quantiles and histograms
     const std::int64_t R = std::max(1, ranks);
     m.entries_own = ns > 0 ? m.entries_all * ((ns + R - 1) / R) / ns : m.entries_all;
-    // The analysis pass: the inputs table twice, status, orbit, the output and rank copies.
-    m.analysis = 8 * m.N * (4 * d + 6);
+    // The analysis pass: the inputs table and its correlation rows, status, orbit, the output;
+    // within PRCC the ranked inputs, the regressors and their QR factors, residuals (uq::prcc).
+    m.analysis = 8 * m.N * (5 * d + 12);
+    if (T > 0) m.hdf5_read = std::min<std::int64_t>(m.N, kSeriesReadRows) / 16 * kHdf5BytesPerChunkRead;
     m.finish = std::min(m.N, kFinishReasonBlock) * kFinishBytesPerReason + (L.events ? 16 * m.N + kFinishEventsBytes : 0);
     return m;
 }

@@ -52,9 +52,10 @@ std::string preflight_text(const Preflight& p) {
         t += fmt::format("#   pilot        {} sample{} in {} (rows spread over the design, run as the ensemble runs them)\n",
                          p.pilot_samples, p.pilot_samples == 1 ? "" : "s", seconds_text(p.pilot_seconds));
     if (std::isfinite(p.seconds))
-        t += fmt::format("#   time         {} on {} rank{} ({:.3g} ms per sample in the pilot; 95 % range {} to {}; "
-                         "I/O at an assumed 500 MB/s)\n",
-                         seconds_text(p.seconds), p.ranks, p.ranks == 1 ? "" : "s", 1e3 * p.sample_seconds,
+        t += fmt::format("#   time         {} on {} rank{} (samples {} at {:.3g} ms each in the pilot, post-pass {}, I/O {} "
+                         "at an assumed 500 MB/s; {} to {} from the pilot's 95 % interval)\n",
+                         seconds_text(p.seconds), p.ranks, p.ranks == 1 ? "" : "s", seconds_text(p.seconds_compute),
+                         1e3 * p.sample_seconds, seconds_text(p.seconds_postpass), seconds_text(p.seconds_io),
                          seconds_text(p.seconds_lo), seconds_text(p.seconds_hi));
     return t;
 }

@@ -6,6 +6,7 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <ctime>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -641,6 +642,16 @@ void finish_file(const std::string& path, const std::string& out, const Layout& 
 
 }  // namespace
 
+namespace {
+/// CPU seconds of the calling thread: a sample's cost without the time other processes took the
+/// core (the pilot's samples on a busy machine; a run's ranks each have a core).
+double thread_cpu_seconds() {
+    timespec t{};
+    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+    return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
+}
+}  // namespace
+
 Layout scene_layout(const io::Scene& scene, std::int64_t events_cap) {
     const Sampler sampler(run_scene(scene));
     const Evaluator eval(scene, sampler.names());
@@ -665,9 +676,10 @@ Pilot run_pilot(const io::Scene& scene, const PilotOptions& o) {
         const std::int64_t i = (2 * k + 1) * N / (2 * M);  // spread evenly over the design
         b.reset(L, i, 1);
         sampler.row(i, b.inputs.data());
+        const double cpu0 = thread_cpu_seconds();
         const bool failed = eval(b.inputs.data(), b, 0, -1);  // rank -1: no test hook
         ++p.samples;
-        p.seconds.push_back(b.seconds[0]);
+        p.seconds.push_back(thread_cpu_seconds() - cpu0);
         if (failed) {
             ++p.failed;
             reasons += static_cast<double>(strnlen(b.reason.data(), kReasonLength));

@@ -29,7 +29,7 @@ namespace tribomc::ensemble {
 /// What a pilot of a few design rows measured, evaluated exactly as the run evaluates them.
 struct Pilot {
     std::int64_t samples = 0;                 // rows evaluated
-    std::vector<double> seconds;              // wall seconds of each
+    std::vector<double> seconds;              // CPU seconds of each (the thread's: busy machines do not inflate it)
     double wall_seconds = 0;                  // the whole pilot
     std::int64_t failed = 0;
     double reason_bytes = 0;                  // mean length of a failed row's reason
@@ -144,14 +144,20 @@ struct Preflight {
     std::int64_t events_cap = 0;
     int ranks = 1;
     double seconds = NAN;              // estimated wall time on `ranks` ranks (with time)
-    double seconds_lo = NAN, seconds_hi = NAN;
+    double seconds_lo = NAN, seconds_hi = NAN;  // from the pilot mean's 95 % interval
     double sample_seconds = NAN;       // pilot mean per sample
+    double seconds_compute = NAN, seconds_io = NAN, seconds_postpass = NAN;  // the parts of `seconds`
     std::string driver;                // "KEY = VALUE" of the key that drives the size most
     std::vector<DatasetSize> datasets; // every dataset of the expected file
 };
 
 /// The whole estimate. `pilot` may be null (sizes then take the upper estimates above).
 Preflight preflight(const io::Scene& scene, const Layout& L, const Pilot* pilot, const PreflightOptions& o);
+
+/// The wall time on p.ranks ranks (docs/preflight.md §4): start-up, the samples at the pilot's
+/// mean cost, the file's writes and reads at an assumed disk speed, and the post-pass's sorts and
+/// bootstrap timed on this machine. Fills p.seconds and its parts (preflight_time.cpp).
+void estimate_time(const io::Scene& scene, const Layout& L, const Pilot& pilot, Preflight& p);
 
 /// Throws ConfigError (exit 2) when peak_disk_bytes exceeds min(--max-output, 0.9 × free space);
 /// the message names the keys that drive the size and the numbers. `on_disk`: bytes the result
