@@ -146,7 +146,8 @@ set(_pf_sizes "check's size estimate is within 10 % of the file on five scenes, 
 set(_pf_refuse "the 20 TB scene is refused with exit 2 and its file never passes 1 MB")
 set(_pf_allow-large "a tiny --max-output refuses a run, --allow-large lets it finish")
 set(_pf_memory "peak RSS per rank stays under --max-memory with long series")
-foreach(mode sizes refuse allow-large memory)
+set(_pf_reads "summary and report.py read only what they print (bytes read, 200 against 20000 rows)")
+foreach(mode sizes refuse allow-large reads memory)
   add_test(NAME "preflight: ${_pf_${mode}}"
            COMMAND ${_py3} ${CMAKE_CURRENT_SOURCE_DIR}/check_preflight.py $<TARGET_FILE:tribomc> ${CMAKE_SOURCE_DIR}
                    ${CMAKE_CURRENT_BINARY_DIR}/preflight_${mode} ${mode})

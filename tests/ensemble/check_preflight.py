@@ -1,7 +1,7 @@
 #!/usr/bin/python3
 """The pre-flight of a run, whole-program (issue 19; docs/preflight.md).
 
-usage: check_preflight.py TRIBOMC SOURCE_DIR WORKDIR MODE     (MODE: sizes, refuse, allow-large, memory)
+usage: check_preflight.py TRIBOMC SOURCE_DIR WORKDIR MODE   (MODE: sizes, refuse, allow-large, reads, memory)
 
 sizes        on five scenes (heat and wear with series and exceedance; a Saltelli test model with
              bootstrap; event logs; a scene in physical units; a k sweep whose bifurcation diagram
@@ -17,6 +17,11 @@ refuse       the 20 TB scene of the issue (tests/ensemble/scenes/huge.toml): `ch
              explicitly, so that a machine with much memory never starts writing 20 TB).
 allow-large  --max-output 1MB refuses a 4 MB run (exit 2, nothing written); --allow-large lets the
              same run go ahead and finish (exit 0, complete = 1).
+reads        `summary` (text and --json) and scripts/report.py read only what they print: on a 20000-row
+             file whose series make it 134 MB, the bytes they read stay under 1 % of the file beyond
+             what they read of a 200-row file of the same scene (summary: the kernel's rchar of the
+             process, from /proc/PID/io while it is a zombie; report.py: the bytes h5py reads
+             through a counting file object, so that Python's own imports do not count).
 memory       the peak RSS of every rank (measured by a Python parent per rank, getrusage of its
              child: independent of tribomc's own report) stays under --max-memory: on a scene with
              200001-point series, and on one with 2000 samples of 2001 points where the bound must
@@ -163,6 +168,76 @@ def mode_allow_large(tribomc, src):
     check(file_size("big.h5") > 1 << 20, "--allow-large: the file is larger than --max-output")
 
 
+def bytes_read(cmd):
+    """Bytes a command reads (rchar: read and pread calls, page cache included), taken from
+    /proc/PID/io once the process has exited and before it is reaped."""
+    p = subprocess.Popen(cmd, env=ENV, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
+    rchar = None
+    while rchar is None:
+        with open(f"/proc/{p.pid}/stat") as f:
+            state = f.read().rsplit(")", 1)[1].split()[0]
+        if state == "Z":
+            with open(f"/proc/{p.pid}/io") as f:
+                rchar = int(dict(ln.split(": ") for ln in f.read().splitlines())["rchar"])
+        else:
+            time.sleep(0.002)
+    p.wait()
+    return p.returncode, rchar
+
+
+# Runs a Python script with every h5py.File opened through a file object that counts the bytes
+# read from it, and prints the count to stderr.
+COUNTING_RUNNER = r"""
+import h5py, io, runpy, sys
+class Counting(io.FileIO):
+    n = 0
+    def readinto(self, b):
+        k = super().readinto(b)
+        Counting.n += k or 0
+        return k
+real = h5py.File
+h5py.File = lambda name, mode="r", *a, **kw: real(Counting(name, "rb"), mode, *a, **kw)
+script = sys.argv[1]
+sys.argv = sys.argv[1:]
+try:
+    runpy.run_path(script, run_name="__main__")
+except SystemExit as e:
+    if e.code:
+        raise
+print("h5_bytes_read", Counting.n, file=sys.stderr)
+"""
+
+
+def h5_bytes_read(script, args):
+    r = run(["/usr/bin/python3", "-c", COUNTING_RUNNER, script] + args)
+    got = [int(ln.split()[1]) for ln in r.stderr.splitlines() if ln.startswith("h5_bytes_read")]
+    return r.returncode, got[0] if got else None
+
+
+def mode_reads(tribomc, src):
+    scene = os.path.join(src, "tests", "ensemble", "scenes", "repro.toml")
+    report = os.path.join(src, "scripts", "report.py")
+    sets = ["--set", "outputs.grid.points=401"]
+    read = {}
+    for name, n in (("small", 200), ("large", 20000)):
+        r = run([MPIRUN, "-n", "2", tribomc, "run", scene, "--out", name + ".h5", "--quiet", "--set", f"design.samples={n}"] + sets)
+        check(r.returncode == 0, f"{name}: the run finishes ({r.stderr.strip()[:200]})")
+        for what, cmd in (("summary", [tribomc, "summary", name + ".h5"]),
+                          ("summary --json", [tribomc, "summary", name + ".h5", "--json"])):
+            rc, b = bytes_read(cmd)
+            check(rc == 0, f"{name}: {what} exits 0")
+            read[(name, what)] = b
+        rc, b = h5_bytes_read(report, [name + ".h5", "--out", name + "_report"])
+        check(rc == 0 and b is not None, f"{name}: report.py exits 0")
+        read[(name, "report.py")] = b or 0
+    size = os.path.getsize("large.h5")
+    for what in ("summary", "summary --json", "report.py"):
+        extra = read[("large", what)] - read[("small", what)]
+        print(f"{what}: reads {read[('small', what)]} B of the 200-row file, {read[('large', what)]} B of the "
+              f"20000-row file of {size} B")
+        check(extra < 0.01 * size, f"{what}: the larger file costs {extra} B more to read, under 1 % of its {size} B")
+
+
 def peak_rss_run(tribomc, scene, out, extra):
     """Run on 2 ranks, each under the RSS wrapper; returns (exit code, [peak RSS bytes per rank], stderr)."""
     cmd = [MPIRUN, "-n", "2", "/usr/bin/python3", "-c", RSS_WRAPPER, tribomc, "run", scene, "--out", out, "--force"] + extra
@@ -206,7 +281,8 @@ def main():
     shutil.rmtree(work, ignore_errors=True)
     os.makedirs(work)
     os.chdir(work)
-    {"sizes": mode_sizes, "refuse": mode_refuse, "allow-large": mode_allow_large, "memory": mode_memory}[mode](tribomc, src)
+    {"sizes": mode_sizes, "refuse": mode_refuse, "allow-large": mode_allow_large, "reads": mode_reads,
+     "memory": mode_memory}[mode](tribomc, src)
     print(f"{mode}: {len(failures)} failed")
     return 1 if failures else 0
 
