@@ -172,10 +172,13 @@ std::int64_t finish_reserve_bytes(const Layout& L, std::int64_t staged_bytes, st
 
 std::int64_t free_space(const std::string& path) {
     namespace fs = std::filesystem;
-    fs::path dir = fs::path(path).parent_path();
-    if (dir.empty()) dir = ".";
+    fs::path dir = fs::absolute(fs::path(path)).parent_path();
+    // A folder that does not exist yet (check --out new/x.h5): the filesystem it would be made on.
     struct statvfs st {};
-    if (::statvfs(dir.c_str(), &st) != 0) return -1;
+    while (::statvfs(dir.c_str(), &st) != 0) {
+        if (!dir.has_parent_path() || dir.parent_path() == dir) return -1;
+        dir = dir.parent_path();
+    }
     return static_cast<std::int64_t>(st.f_bavail) * static_cast<std::int64_t>(st.f_frsize);
 }
 

@@ -25,6 +25,13 @@ std::string verdict(const Preflight& p) {
     return over ? "tribomc run refuses (--allow-large overrides)" : "within it";
 }
 
+// The limit tribomc run applies, min(--max-output, 0.9 × free), or why there is none.
+std::string allowed_text(const Preflight& p) {
+    if (p.free_bytes < 0 && p.max_output <= 0) return "no limit (free space unknown, no --max-output)";
+    return fmt::format("{} (min(--max-output{}, 0.9 x free))", B(p.allowed_bytes),
+                       p.max_output > 0 ? " = " + B(p.max_output) : std::string(" none"));
+}
+
 }  // namespace
 
 std::string preflight_text(const Preflight& p) {
@@ -39,9 +46,8 @@ std::string preflight_text(const Preflight& p) {
     t += fmt::format("#   peak disk    {} (the file, the final phase's copy with its reserve of {}, event staging {}){}\n",
                      B(p.peak_disk_bytes), B(p.reserve_bytes), B(p.staging_bytes),
                      p.events ? fmt::format("; {} at the event cap", B(p.peak_disk_bytes_max)) : std::string());
-    t += fmt::format("#   free space   {} on the filesystem of {}; allowed: {} (min(--max-output{}, 0.9 x free)): {}\n",
-                     p.free_bytes >= 0 ? B(p.free_bytes) : std::string("unknown"), p.free_path, B(p.allowed_bytes),
-                     p.max_output > 0 ? " = " + B(p.max_output) : std::string(" none"), verdict(p));
+    t += fmt::format("#   free space   {} on the filesystem of {}; allowed: {}: {}\n",
+                     p.free_bytes >= 0 ? B(p.free_bytes) : std::string("unknown"), p.free_path, allowed_text(p), verdict(p));
     const MemoryEstimate& m = p.memory;
     t += fmt::format("#   memory       {} per rank on {} rank{} (baseline {}, one solve {}, {} buffered row{} {}, "
                      "post-pass {}); --max-memory {}: {}\n",

@@ -676,6 +676,9 @@ Pilot run_pilot(const io::Scene& scene, const PilotOptions& o) {
         const std::int64_t i = (2 * k + 1) * N / (2 * M);  // spread evenly over the design
         b.reset(L, i, 1);
         sampler.row(i, b.inputs.data());
+        // The process's first solve pays one-time costs (first-touch page faults, lazy binding):
+        // 3x a later one's CPU time (default.toml). Warm up on the first row, uncounted.
+        if (k == 0) eval(b.inputs.data(), b, 0, -1);
         const double cpu0 = thread_cpu_seconds();
         const bool failed = eval(b.inputs.data(), b, 0, -1);  // rank -1: no test hook
         ++p.samples;
