@@ -1,10 +1,11 @@
-// The datasets the final phase adds to a result file, for the pre-flight estimate (preflight.hpp;
+// The datasets the other writers add to a result file, for the pre-flight estimate (preflight.hpp;
 // docs/preflight.md §1). Each block below mirrors one writer, named in its comment; a dataset a
 // writer adds must be listed here too (tests/ensemble/check_preflight.py fails on any dataset of a
 // real file that this list does not name).
 #include <algorithm>
 #include <cmath>
 
+#include "tribomc/ensemble/motion_summary.hpp"
 #include "tribomc/ensemble/preflight.hpp"
 #include "tribomc/ensemble/sensitivity_pass.hpp"
 #include "tribomc/io/physical_io.hpp"
@@ -202,6 +203,31 @@ void summary_part(Builder& b, const io::Scene& s, const Layout& L, const Pilot* 
     }
 }
 
+// /summary/orbit/settled_counts, /summary/orbit_timeline and /summary/survival (motion_summary.cpp),
+// on the survival curves' own grid.
+void motion_part(Builder& b, const io::Scene& s, const Layout& L) {
+    if (L.timeline <= 0) return;
+    b.part = Part::Summary;
+    const auto K = static_cast<hsize_t>(L.timeline), C = static_cast<hsize_t>(kClasses);
+    b.i64("summary/orbit/settled_counts", C);
+    const std::string t = "summary/orbit_timeline/";
+    b.f64(t + "window_edges", K + 1);
+    b.f64(t + "probability", {K, C});
+    b.f64(t + "probability_ci", {K, C, 2});
+    b.i64(t + "counts", {K, C});
+    b.i64(t + "n", 1);
+    const auto T = static_cast<hsize_t>(survival_grid(s.problem.outputs.grid(), s.problem.solver.horizon).size());
+    for (const auto& [event, column] : survival_events()) {
+        if (std::find(L.scalars.begin(), L.scalars.end(), column) == L.scalars.end()) continue;
+        const std::string base = "summary/survival/" + event + "/";
+        b.f64(base + "tau", T);
+        b.f64(base + "probability", T);
+        b.f64(base + "probability_ci", {T, 2});
+        b.f64(base + "band_simultaneous", {T, 2});
+        b.i64(base + "n", 1);
+    }
+}
+
 // One /sensitivity/<output>/ group (sensitivity_pass.cpp sensitivity_entries).
 void sensitivity_output(Builder& b, const io::Scene& s, const std::string& out, const std::vector<std::string>& names,
                         bool varies, std::int64_t corr_rows) {
@@ -312,6 +338,7 @@ std::vector<FinishDataset> finish_datasets(const io::Scene& s, const Layout& L, 
     rows_part(b, s, L, p);
     events_part(b, L, p, events_at_cap);
     summary_part(b, s, L, p);
+    motion_part(b, s, L);
     sensitivity_part(b, s, L, p);
     return std::move(b.v);
 }

@@ -69,7 +69,19 @@ Layout layout_of(const io::Scene& s) {
     L.scalars = io::output_names(s.problem.params.kind);
     L.series = s.problem.outputs.series;
     L.series_tau = s.problem.outputs.grid();
+    L.timeline = s.problem.classify.timeline;
     return L;
+}
+
+// The bytes of one row as a RowBlock holds it (its buffers after reset to one row).
+std::int64_t row_block_bytes(const Layout& L) {
+    RowBlock b;
+    b.reset(L, 0, 1);
+    std::size_t n = 8 * b.inputs.size() + b.status.size() + b.orbit.size() + b.reason.size() + 8 * b.seconds.size();
+    for (const auto& c : b.scalars) n += 8 * c.size();
+    for (const auto& c : b.series) n += 8 * c.size();
+    n += b.settled.size() + b.pattern.size() + b.timeline.size();
+    return static_cast<std::int64_t>(n);
 }
 
 }  // namespace
@@ -127,9 +139,9 @@ TEST_CASE("row_datasets lists exactly the datasets create_result_file makes, wit
         REQUIRE(seen.count(d.path) == 1);
         const Seen& h = seen[d.path];
         CHECK(h.dims == d.dims);
-        CHECK(h.element == element_bytes(d.type));
+        CHECK(h.element == element_bytes(d));
         // Allocated at creation (fill values) or written: HDF5's storage is the spec's data.
-        std::int64_t data = static_cast<std::int64_t>(element_bytes(d.type));
+        std::int64_t data = static_cast<std::int64_t>(element_bytes(d));
         for (hsize_t x : d.dims) data *= static_cast<std::int64_t>(x);
         CHECK(static_cast<std::int64_t>(h.storage) == data);
         listed += stored_bytes(d);
@@ -145,7 +157,7 @@ TEST_CASE("plan_memory keeps the row buffer and the post-pass block within --max
     const io::Scene s = io::parse_scene(kScene, "<test>");
     const Layout L = layout_of(s);
     const MemoryEstimate free = plan_memory(s, L, nullptr, 2, 0, 65536);
-    const std::int64_t row = 8 * (L.d() + 13 + 1 + 2 * 20001) + 2 + static_cast<std::int64_t>(kReasonLength);
+    const std::int64_t row = row_block_bytes(L);
     CHECK(free.buffer_rows == (8 << 20) / row);  // 8 MB of rows when memory allows
     CHECK(free.total >= free.minimum);
     // A bound between the minimum and the unbounded peak: smaller buffers, total within it.
