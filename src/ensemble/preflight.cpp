@@ -218,10 +218,10 @@ Preflight preflight(const io::Scene& s, const Layout& L, const Pilot* p, const P
     }
     const std::int64_t limit = o.max_memory > 0 ? o.max_memory : default_max_memory(o.ranks_on_node);
     try {
-        r.memory = plan_memory(s, L, p, r.ranks, limit, o.max_chunk);
+        r.memory = plan_memory(s, L, p, limit, o.max_chunk);
     } catch (const ConfigError& e) {
         r.memory_error = e.what();
-        r.memory = plan_memory(s, L, p, r.ranks, 0, o.max_chunk);
+        r.memory = plan_memory(s, L, p, 0, o.max_chunk);
         r.memory.limit = limit;
     }
     if (o.time && p) estimate_time(s, L, *p, r);

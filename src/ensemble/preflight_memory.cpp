@@ -11,7 +11,6 @@
 
 #include "tribomc/ensemble/preflight.hpp"
 #include "tribomc/model/errors.hpp"
-#include "tribomc/uq/stats.hpp"
 
 namespace tribomc::ensemble {
 
@@ -67,11 +66,10 @@ struct Model {
     }
 };
 
-Model model(const io::Scene& s, const Layout& L, const Pilot* p, int ranks) {
+Model model(const io::Scene& s, const Layout& L, const Pilot* p) {
     Model m;
     m.N = L.n;
     const std::int64_t T = L.T(), ns = static_cast<std::int64_t>(L.series.size()), d = L.d();
-    const std::int64_t nS = static_cast<std::int64_t>(L.scalars.size());
     // The design's cached block of unit rows and the grid held by the layout and the evaluator.
     m.baseline = kBaselineBytes + 16 * m.N * d + 16 * T;
     // The solver's own log holds every event it located (outputs.events): the pilot's largest,
@@ -84,10 +82,17 @@ Model model(const io::Scene& s, const Layout& L, const Pilot* p, int ranks) {
     // One solve: the solver's series and its copy of the grid, its event log (vector growth: 2x).
     m.sample = (ns + 2) * T * 8 + 2 * kEventBytes * events;
     m.row = row_bytes(L);
-    const auto Q = static_cast<std::int64_t>(uq::default_quantile_levels().size());
-    m.entries_all = ns * T * (Q + 2) * 8 + nS * 24 * 1024;  // series bands; quantiles and histograms
-    const std::int64_t R = std::max(1, ranks);
-    m.entries_own = ns > 0 ? m.entries_all * ((ns + R - 1) / R) / ns : m.entries_all;
+    // The post-pass's entries are what /summary and /sensitivity will hold (finish_datasets: the
+    // series bands, the survival curves, ...). A rank holds its own and, packed, a copy; rank 0
+    // gathers everyone's: taken as held whole by one rank (the series bands go round-robin, the
+    // motion statistics to one rank: an upper estimate for the others).
+    for (const FinishDataset& f : finish_datasets(s, L, p, false)) {
+        if (!f.new_dataset || (f.spec.part != Part::Summary && f.spec.part != Part::Sensitivity)) continue;
+        std::int64_t n = static_cast<std::int64_t>(element_bytes(f.spec));
+        for (hsize_t x : f.spec.dims) n *= static_cast<std::int64_t>(x);
+        m.entries_all += n + f.heap_bytes;
+    }
+    m.entries_own = m.entries_all;
     // The analysis pass: the inputs table and its correlation rows, status, orbit, the output;
     // within PRCC the ranked inputs, the regressors and their QR factors, residuals (uq::prcc).
     m.analysis = 8 * m.N * (5 * d + 12);
@@ -113,9 +118,9 @@ std::int64_t default_max_memory(int ranks_on_node) {
     return total / 4 / std::max(1, ranks_on_node);
 }
 
-MemoryEstimate plan_memory(const io::Scene& s, const Layout& L, const Pilot* p, int ranks, std::int64_t limit,
+MemoryEstimate plan_memory(const io::Scene& s, const Layout& L, const Pilot* p, std::int64_t limit,
                            std::int64_t max_chunk) {
-    const Model m = model(s, L, p, ranks);
+    const Model m = model(s, L, p);
     const std::int64_t T = L.T();
     MemoryEstimate e;
     e.limit = limit;

@@ -427,7 +427,7 @@ Preflight preflight_run(const io::Scene& scene, const Layout& L, const RunOption
     Preflight p = preflight(scene, L, pilot ? &*pilot : nullptr, po);
     if (!o.allow_large) check_disk(p, on_disk);
     const std::int64_t limit = o.max_memory > 0 ? o.max_memory : default_max_memory(node_ranks);
-    p.memory = plan_memory(scene, L, pilot ? &*pilot : nullptr, ranks, limit, o.chunks.max_chunk);
+    p.memory = plan_memory(scene, L, pilot ? &*pilot : nullptr, limit, o.chunks.max_chunk);
     return p;
 }
 

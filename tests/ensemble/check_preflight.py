@@ -250,12 +250,12 @@ def mode_memory(tribomc, src):
     scene = os.path.join(src, "tests", "ensemble", "scenes", "long-series.toml")
     mb = 1e6
     # Long series: 200001 points x 3 series per sample.
-    est = json.loads(run([tribomc, "check", scene, "--json", "--ranks", "2", "--max-memory", "200MB"]).stdout)["preflight"]
-    rc, rss, err = peak_rss_run(tribomc, scene, "long.h5", ["--max-memory", "200MB"])
-    print(f"long series, --max-memory 200MB: estimate {est['memory_bytes_per_rank'] / mb:.1f} MB, "
+    est = json.loads(run([tribomc, "check", scene, "--json", "--ranks", "2", "--max-memory", "240MB"]).stdout)["preflight"]
+    rc, rss, err = peak_rss_run(tribomc, scene, "long.h5", ["--max-memory", "240MB"])
+    print(f"long series, --max-memory 240MB: estimate {est['memory_bytes_per_rank'] / mb:.1f} MB, "
           f"measured {[round(x / mb, 1) for x in rss]} MB per rank")
     check(rc == 0 and len(rss) == 2, f"long series: the run finishes (exit {rc})")
-    check(len(rss) == 2 and max(rss) <= 200 * mb, "long series: every rank's peak RSS <= --max-memory 200 MB")
+    check(len(rss) == 2 and max(rss) <= 240 * mb, "long series: every rank's peak RSS <= --max-memory 240 MB")
     check(len(rss) == 2 and est["memory_bytes_per_rank"] >= max(rss), "long series: the estimate is not below the measured peak")
     # Refused when one sample's series and the post-pass's bands cannot fit.
     r = run([MPIRUN, "-n", "2", tribomc, "run", scene, "--out", "small.h5", "--max-memory", "80MB"])

@@ -156,19 +156,19 @@ TEST_CASE("row_datasets lists exactly the datasets create_result_file makes, wit
 TEST_CASE("plan_memory keeps the row buffer and the post-pass block within --max-memory, or refuses with the numbers", "[preflight]") {
     const io::Scene s = io::parse_scene(kScene, "<test>");
     const Layout L = layout_of(s);
-    const MemoryEstimate free = plan_memory(s, L, nullptr, 2, 0, 65536);
+    const MemoryEstimate free = plan_memory(s, L, nullptr, 0, 65536);
     const std::int64_t row = row_block_bytes(L);
     CHECK(free.buffer_rows == (8 << 20) / row);  // 8 MB of rows when memory allows
     CHECK(free.total >= free.minimum);
     // A bound between the minimum and the unbounded peak: smaller buffers, total within it.
     const std::int64_t limit = (free.minimum + free.total) / 2;
-    const MemoryEstimate bound = plan_memory(s, L, nullptr, 2, limit, 65536);
+    const MemoryEstimate bound = plan_memory(s, L, nullptr, limit, 65536);
     CHECK(bound.total <= limit);
     CHECK(bound.buffer_rows >= 1);
     CHECK(bound.buffer_rows * row + bound.sample + bound.baseline <= limit);
     // Below the minimum: refused, naming the series length and the bound.
     try {
-        plan_memory(s, L, nullptr, 2, free.minimum - 1, 65536);
+        plan_memory(s, L, nullptr, free.minimum - 1, 65536);
         FAIL("not refused");
     } catch (const ConfigError& e) {
         const std::string m = e.what();

@@ -100,8 +100,8 @@ std::int64_t default_max_memory(int ranks_on_node);
 /// The row buffer and post-pass block that keep a rank within `limit` (0: no limit), and the
 /// peak they give. Throws ConfigError (with the numbers and the keys that drive them) when even
 /// one buffered row and the smallest post-pass block do not fit.
-MemoryEstimate plan_memory(const io::Scene& scene, const Layout& L, const Pilot* pilot, int ranks,
-                           std::int64_t limit, std::int64_t max_chunk);
+MemoryEstimate plan_memory(const io::Scene& scene, const Layout& L, const Pilot* pilot, std::int64_t limit,
+                           std::int64_t max_chunk);
 
 struct PreflightOptions {
     std::string out;                 // the result file (its folder's filesystem is asked for space)
