@@ -23,7 +23,7 @@ reads        `summary` (text and --json) and scripts/report.py read only what th
              process, from /proc/PID/io while it is a zombie; report.py: the bytes h5py reads
              through a counting file object, so that Python's own imports do not count).
 memory       the peak RSS of every rank (measured by a Python parent per rank, getrusage of its
-             child: independent of tribomc's own report) stays under --max-memory: on a scene with
+             child, written to rss.<rank>: independent of tribomc's own report) stays under --max-memory: on a scene with
              200001-point series, and on one with 2000 samples of 2001 points where the bound must
              shrink the post-pass blocks (its peak falls by more than 10 MB against the unbounded
              run); a --max-memory one sample cannot fit in is refused with exit 2 before anything
@@ -42,10 +42,11 @@ import h5py
 ENV = dict(os.environ, OMPI_ALLOW_RUN_AS_ROOT="1", OMPI_ALLOW_RUN_AS_ROOT_CONFIRM="1",
            OMPI_MCA_rmaps_base_oversubscribe="1")
 MPIRUN = shutil.which("mpiexec") or "mpiexec"
-# Runs one rank's command as a child and prints the child's peak RSS (KiB) to stderr.
-RSS_WRAPPER = ("import resource, subprocess, sys; r = subprocess.run(sys.argv[1:]); "
-               "print('rank_peak_rss_kib', resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss, file=sys.stderr); "
-               "sys.exit(r.returncode)")
+# Runs one rank's command as a child and writes the child's peak RSS (KiB) to rss.<rank> (a file
+# per rank: the ranks' stderr lines may interleave).
+RSS_WRAPPER = ("import os, resource, subprocess, sys; r = subprocess.run(sys.argv[1:]); "
+               "open('rss.' + os.environ.get('OMPI_COMM_WORLD_RANK', '0'), 'w').write("
+               "str(resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss)); sys.exit(r.returncode)")
 
 failures = []
 
@@ -240,9 +241,16 @@ def mode_reads(tribomc, src):
 
 def peak_rss_run(tribomc, scene, out, extra):
     """Run on 2 ranks, each under the RSS wrapper; returns (exit code, [peak RSS bytes per rank], stderr)."""
+    for k in (0, 1):
+        if os.path.exists(f"rss.{k}"):
+            os.remove(f"rss.{k}")
     cmd = [MPIRUN, "-n", "2", "/usr/bin/python3", "-c", RSS_WRAPPER, tribomc, "run", scene, "--out", out, "--force"] + extra
     r = run(cmd)
-    rss = [int(ln.split()[1]) * 1024 for ln in r.stderr.splitlines() if ln.startswith("rank_peak_rss_kib")]
+    rss = []
+    for k in (0, 1):
+        if os.path.exists(f"rss.{k}"):
+            with open(f"rss.{k}") as f:
+                rss.append(int(f.read()) * 1024)
     return r.returncode, rss, r.stderr
 
 
@@ -266,8 +274,11 @@ def mode_memory(tribomc, src):
     check(not os.path.exists("small.h5"), "--max-memory 80MB: nothing written")
     # Many rows of medium series: the bound has to shrink the post-pass's series blocks.
     sets = ["--set", "design.samples=2000", "--set", "outputs.grid.points=2001", "--quiet"]
-    rc0, free_rss, _ = peak_rss_run(tribomc, scene, "medium.h5", sets)
-    rc1, bound_rss, _ = peak_rss_run(tribomc, scene, "medium.h5", sets + ["--max-memory", "52MB"])
+    rc0, free_rss, err0 = peak_rss_run(tribomc, scene, "medium.h5", sets)
+    rc1, bound_rss, err1 = peak_rss_run(tribomc, scene, "medium.h5", sets + ["--max-memory", "52MB"])
+    for rc, rss, err in ((rc0, free_rss, err0), (rc1, bound_rss, err1)):
+        if rc != 0 or len(rss) != 2:
+            print(f"exit {rc}, stderr:\n{err}")
     print(f"2000 x 2001 points: unbounded {[round(x / mb, 1) for x in free_rss]} MB, "
           f"--max-memory 52MB {[round(x / mb, 1) for x in bound_rss]} MB per rank")
     check(rc0 == 0 and rc1 == 0 and len(free_rss) == 2 and len(bound_rss) == 2, "2000 x 2001 points: both runs finish")
