@@ -150,12 +150,13 @@ std::string driver_key(const io::Scene& s, const Layout& L, const std::array<std
 std::int64_t stored_bytes(const DatasetSpec& d) {
     std::int64_t b = kDatasetHeaderBytes + element_count(d.dims) * static_cast<std::int64_t>(element_bytes(d));
     if (!d.chunk.empty()) {
+        // Chunked: whole chunks are allocated (40 rows in chunks of 16 take 48), each indexed.
         std::int64_t chunks = 1;
         for (std::size_t i = 0; i < d.dims.size(); ++i) {
             const auto c = static_cast<std::int64_t>(std::max<hsize_t>(d.chunk[i], 1));
             chunks *= (static_cast<std::int64_t>(d.dims[i]) + c - 1) / c;
         }
-        b += kChunkIndexBytes * chunks;
+        b = kDatasetHeaderBytes + (element_count(d.chunk) * static_cast<std::int64_t>(element_bytes(d)) + kChunkIndexBytes) * chunks;
     }
     if (d.strings)
         for (const auto& x : *d.strings) b += 16 + (static_cast<std::int64_t>(x.size()) + 7) / 8 * 8;

@@ -142,7 +142,7 @@ set_tests_properties("motion: timeline, settled counts and survival equal numpy 
 
 # Pre-flight (issue 19; docs/preflight.md): check's estimate against real files, the 20 TB scene
 # refused with nothing written, --max-output and --allow-large, the memory bound measured per rank.
-set(_pf_sizes "check's size estimate is within 10 % of the file on five scenes, every dataset listed")
+set(_pf_sizes "check's size estimate is within 10 % of the file on six scenes, every dataset listed")
 set(_pf_refuse "the 20 TB scene is refused with exit 2 and its file never passes 1 MB")
 set(_pf_allow-large "a tiny --max-output refuses a run, --allow-large lets it finish")
 set(_pf_memory "peak RSS per rank stays under --max-memory with long series")

@@ -3,9 +3,9 @@
 
 usage: check_preflight.py TRIBOMC SOURCE_DIR WORKDIR MODE   (MODE: sizes, refuse, allow-large, reads, memory)
 
-sizes        on five scenes (heat and wear with series and exceedance; a Saltelli test model with
+sizes        on six scenes (heat and wear with series and exceedance; a Saltelli test model with
              bootstrap; event logs; a scene in physical units; a k sweep whose bifurcation diagram
-             comes from /events), `tribomc check --json`'s file_bytes is within 10 % of the file a
+             comes from /events; the 20 TB scene below with 40 samples and 5001 points), `tribomc check --json`'s file_bytes is within 10 % of the file a
              2-rank run then writes; and every dataset of that file is listed by `check --datasets`
              (a writer that adds a dataset the estimate does not know about fails here: add it to
              src/ensemble/preflight_finish.cpp, or to row_datasets in result_file.cpp), except
@@ -73,8 +73,10 @@ def mode_sizes(tribomc, src):
         ("events", os.path.join(tests, "repro.toml"), ["--set", "outputs.events=true"]),
         ("physical", os.path.join(ens, "bronze-bush.toml"), []),
         ("k-sweep", os.path.join(ens, "bifurcation-k.toml"), ["--set", "outputs.events=true", "--set", "design.points=81"]),
+        # The 20 TB scene made small: 40 samples x 5 series x 5001 points (8 MB).
+        ("20TB-small", os.path.join(tests, "huge.toml"), ["--set", "design.samples=40", "--set", "outputs.grid.points=5001"]),
     ]
-    print(f"{'scene':10s} {'estimate':>12s} {'actual':>12s} {'ratio':>6s}  parts (estimate)")
+    print(f"{'scene':12s} {'estimate':>12s} {'actual':>12s} {'ratio':>6s}  parts (estimate)")
     for name, scene, sets in scenes:
         out = name + ".h5"
         r = run([tribomc, "check", scene, "--out", out, "--json", "--ranks", "2"] + sets)
@@ -90,7 +92,7 @@ def mode_sizes(tribomc, src):
             continue
         actual = os.path.getsize(out)
         ratio = pre["file_bytes"] / actual
-        print(f"{name:10s} {pre['file_bytes']:12d} {actual:12d} {ratio:6.3f}  {pre['parts']}")
+        print(f"{name:12s} {pre['file_bytes']:12d} {actual:12d} {ratio:6.3f}  {pre['parts']}")
         check(abs(ratio - 1) <= 0.10, f"{name}: estimate {pre['file_bytes']} B within 10 % of the file's {actual} B")
         check(pre["peak_disk_bytes"] >= 2 * actual * 0.9,
               f"{name}: peak disk {pre['peak_disk_bytes']} B counts the final phase's copy (>= 2 x 0.9 x file)")
