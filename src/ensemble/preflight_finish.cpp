@@ -10,6 +10,7 @@
 #include "tribomc/ensemble/sensitivity_pass.hpp"
 #include "tribomc/io/physical_io.hpp"
 #include "tribomc/model/errors.hpp"
+#include "tribomc/model/physical.hpp"
 #include "tribomc/solver/result.hpp"
 #include "tribomc/uq/stats.hpp"
 
@@ -162,12 +163,14 @@ void summary_part(Builder& b, const io::Scene& s, const Layout& L, const Pilot* 
         b.i64(base + "histogram_counts", static_cast<hsize_t>(k.bins));
         const auto it = s.problem.outputs.exceed.find(L.scalars[c]);
         if (it == s.problem.outputs.exceed.end()) continue;
-        for (double t : it->second) {
-            const std::string e = base + "exceed/" + format_number(t) + "/";
+        for (const solver::ExceedLimit& lim : it->second) {
+            const std::string e = base + "exceed/" + lim.text + "/";
             b.f64(e + "probability", 1);
             b.f64(e + "ci", 2);
             b.i64(e + "n", 1);
             b.i64(e + "exceed", 1);
+            b.f64(e + "limit", 1);
+            if (lim.physical()) b.strings(e + "unit", {model::result_unit(L.scalars[c], {}).unit});
         }
     }
     if (bush) {
