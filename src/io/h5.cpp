@@ -307,6 +307,11 @@ std::string read_attr_string(hid_t obj, const std::string& name) {
     Handle ft(H5Aget_type(a), K::Datatype, "H5Aget_type of attribute " + name + " of", obj);
     if (H5Tget_class(ft) != H5T_STRING)
         throw H5Error("HDF5: attribute " + name + " of " + located(obj) + " is not a string", "not a string");
+    // An array of strings (a per-column `units`) would be read past the one pointer below.
+    Handle space(H5Aget_space(a), K::Dataspace, "H5Aget_space of attribute " + name + " of", obj);
+    if (H5Sget_simple_extent_npoints(space) != 1)
+        throw H5Error("HDF5: attribute " + name + " of " + located(obj) + " is not a single string",
+                      "not a single string");
     if (H5Tis_variable_str(ft) > 0) {
         Handle t = vlen_string_type();
         char* p = nullptr;
