@@ -153,3 +153,11 @@ foreach(mode sizes refuse allow-large reads memory)
                    ${CMAKE_CURRENT_BINARY_DIR}/preflight_${mode} ${mode})
   set_tests_properties("preflight: ${_pf_${mode}}" PROPERTIES ENVIRONMENT "${TRIBOMC_TEST_ENV}" TIMEOUT 300 LABELS mpi)
 endforeach()
+
+# tribomc summary answers first (docs/sensitivity.md "Reading the summary"): layout, bounded
+# intervals, the too-few flag, the one sensitivity table, indices outside [0, 1], Spearman/PRCC.
+add_test(NAME "summary answers first: intervals in [0, 1], too few to rank, one sensitivity table = /sensitivity, out-of-range indices and Spearman/PRCC disagreements, against numpy"
+         COMMAND ${_py3} ${CMAKE_CURRENT_SOURCE_DIR}/check_summary_layout.py $<TARGET_FILE:tribomc> ${CMAKE_SOURCE_DIR}
+                 ${CMAKE_CURRENT_BINARY_DIR}/summary_layout)
+set_tests_properties("summary answers first: intervals in [0, 1], too few to rank, one sensitivity table = /sensitivity, out-of-range indices and Spearman/PRCC disagreements, against numpy"
+                     PROPERTIES ENVIRONMENT "${TRIBOMC_TEST_ENV}" TIMEOUT 300)

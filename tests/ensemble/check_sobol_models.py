@@ -17,6 +17,7 @@ usage: check_sobol_models.py TRIBOMC SOURCE_DIR WORKDIR MODE [--table FILE]
 --table FILE writes the coverage table / slopes as markdown (for docs/sensitivity.md).
 """
 import json
+import re
 import math
 import os
 import shutil
@@ -110,8 +111,10 @@ def main():
             y = json.loads(js.stdout)["sensitivity"]["y"]
             check(y["ranking_method"] == "ST" and len(y["S1_ci"]) == len(s1) and y["ranked_names"][0] == "x1",
                   f"{name}: summary --json has ST ranking, S1_ci pairs and x1 first")
+            txt = subprocess.run([tribomc, "summary", out, "--all"], env=ENV, capture_output=True, text=True).stdout
+            check("ranked by ST" in txt and "S1 95% CI" in txt, f"{name}: summary --all prints the Sobol table")
             txt = subprocess.run([tribomc, "summary", out], env=ENV, capture_output=True, text=True).stdout
-            check("ranked by ST" in txt and "S1 95% CI" in txt, f"{name}: summary prints the Sobol table")
+            check(re.search(r"^y\s+ST\s", txt, re.M) is not None, f"{name}: summary's one sensitivity table has y by ST")
     elif mode == "coverage":
         seeds = range(1, 33)
         for name, (scene, (s1, st)) in MODELS.items():

@@ -65,7 +65,8 @@ def main():
     with open(scene, "w") as f:
         f.write(SCENE)
     subprocess.run(["mpiexec", "-n", "2", tribomc, "run", scene, "--out", out, "--quiet"], env=ENV, check=True, timeout=300)
-    text = subprocess.run([tribomc, "summary", out], capture_output=True, text=True, check=True).stdout
+    # the class-conditional table is part of --all (the default answers first: docs/sensitivity.md)
+    text = subprocess.run([tribomc, "summary", out, "--all"], capture_output=True, text=True, check=True).stdout
     js = json.loads(subprocess.run([tribomc, "summary", out, "--json"], capture_output=True, text=True, check=True).stdout)
     with h5py.File(out) as f:
         st = f["samples/status"][()]
