@@ -165,20 +165,21 @@ void print_header(const Summary& s) {
 
 void print_exceed_table(const Summary& s) {
     if (s.exceed.empty()) return;
-        fmt::print("{:<28} {:>8} {:>8} {:>12} {:>27}\n", "exceedance (outputs.exceed)", "exceed", "of n", "probability",
-                   "95% CI (Wilson)");
-    bool few = false;
-        bool dimensionless = false;
-        for (const auto& x : s.exceed) {
-            dimensionless = dimensionless || x.unit.empty();
-            fmt::print("{:<28} {:>8} {:>8} {:>12} {:>27}\n", "P(" + x.output + " > " + x.limit + ")", x.exceed, x.n,
-                       num(x.probability), fmt::format("[{}, {}]", num(x.lo), num(x.hi)));
-        }
-        if (few) print_too_few_note();
+    fmt::print("{:<28} {:>8} {:>8} {:>12} {:>27}\n", "exceedance (outputs.exceed)", "exceed", "of n", "probability",
+               "95% CI (Wilson)");
+    bool few = false, dimensionless = false;
+    for (const auto& x : s.exceed) {
+        dimensionless = dimensionless || x.unit.empty();
+        const bool flag = too_few_to_rank(x.exceed, x.n);
+        few = few || flag;
+        fmt::print("{:<28} {:>8} {:>8} {:>12} {:>27}{}\n", "P(" + x.output + " > " + x.limit + ")", x.exceed, x.n,
+                   num(x.probability), fmt::format("[{}, {}]", num(x.lo), num(x.hi)), flag ? "  too few to rank" : "");
+    }
+    if (few) print_too_few_note();
     // A limit with a unit was compared with each sample's value in SI by the run (issue 15).
-        if (s.scales && dimensionless)
-            fmt::print("(a limit without a unit is in the scene's dimensionless units; write e.g. \"12 K\" for SI)\n");
-        fmt::print("\n");
+    if (s.scales && dimensionless)
+        fmt::print("(a limit without a unit is in the scene's dimensionless units; write e.g. \"12 K\" for SI)\n");
+    fmt::print("\n");
 }
 
 // The main scalars (cost, solver work, only with --all); the interval of a fraction stays in [0, 1].
@@ -241,6 +242,11 @@ void print_sensitivity_table(const Summary& s, bool all) {
     fmt::print("sensitivity: which input drives each output (ST: total Sobol index, the share of the output's variance\n"
                "due to the input, interactions included; |PRCC|: absolute partial rank correlation, used where the design\n"
                "gives no Sobol indices; mu_star: Morris' mean absolute elementary effect)\n");
+    if (t.rows.empty()) {
+        print_undefined(t);
+        fmt::print("\n");
+        return;
+    }
     std::string head = fmt::format("{:<{}} {:<8}", "output", w, "method");
     for (const auto& in : t.inputs) head += fmt::format(" {:>9}", in);
     fmt::print("{}\n", head);

@@ -102,7 +102,9 @@ def few_flags(f, text, js):
         k = int(np.sum(x[~np.isnan(x)] > e["limit"]))
         want = 0 < k < 10 or 0 < e["n"] - k < 10
         flagged += want
-        check(e["exceed"] == k and e["too_few_to_rank"] == want, f"P({e['output']} > {e['limit_text']}): {k}, flag {want}")
+        line = [ln for ln in text.splitlines() if ln.startswith(f"P({e['output']} > {e['limit_text']})")]
+        check(e["exceed"] == k and e["too_few_to_rank"] == want and len(line) == 1
+              and ("too few to rank" in line[0]) == want, f"P({e['output']} > {e['limit_text']}): {k}, flag {want}")
     return flagged
 
 
@@ -163,13 +165,14 @@ def main():
     shutil.rmtree(work, ignore_errors=True)
     os.makedirs(work)
     out = os.path.join(work, "default.h5")
-    text, full, js = ensemble(tribomc, os.path.join(src, "ensembles/default.toml"), out, "design.samples=600")
+    text, full, js = ensemble(tribomc, os.path.join(src, "ensembles/default.toml"), out, "design.samples=600",
+                              "outputs.exceed={ theta_max = 1.1, p_max = [1.7, 1.8] }")  # p_max > 1.8: 5 of 600
     print(text)
     layout(text, full, js)
     with h5py.File(out) as f:
         negative_t = bounded(f, js)
         check(negative_t, "the default ensemble's rest_fraction t interval reaches below 0 (so the clipping is tested)")
-        check(few_flags(f, text, js) > 0, "at least one class or exceedance is too few to rank")
+        check(few_flags(f, text, js) > 1, "a class and an exceedance are too few to rank")
         table_values(f, js, 10)
         disagreements(f, text, js, expect_some=True)
     ish = os.path.join(work, "ishigami.h5")
