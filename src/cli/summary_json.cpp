@@ -90,28 +90,8 @@ void write_sensitivity_table_json(io::JsonWriter& w, const Summary& s, bool all)
     w.end_object().end_object();
 }
 
-void print_json(const Summary& s, bool all) {
-    io::JsonWriter w(2);
-    w.begin_object();
-    w.field("file", s.file).field("tribomc_version", s.version).field("git_commit", s.commit);
-    w.field("design", s.design).field("seed", s.seed).field("n_samples", s.n_samples).field("n_ranks", s.n_ranks);
-    w.field("complete", s.complete).field("wall_seconds", s.wall);
-    w.field("units", s.physical_units ? "physical" : "dimensionless");
-    if (s.physical_units) {
-        w.field("conversion", s.per_sample ? "per_sample" : "nominal").field("scales_source", s.scales_source);
-        w.key("scales").begin_object();
-        for (const auto& r : s.scale_ranges) {
-            w.key(r.name).begin_object().field("unit", r.unit).field("nominal", r.nominal);
-            w.field("min", std::isfinite(r.min) ? r.min : NAN).field("max", std::isfinite(r.max) ? r.max : NAN).end_object();
-        }
-        w.end_object();
-    }
-    w.key("intervals").begin_object();  // which interval each kind of number carries (docs/sensitivity.md)
-    w.field("probability", "Wilson score (classes, exceedances, timeline, survival pointwise)");
-    w.field("mean", "Student t; for a fraction (stick_fraction, rest_fraction) clipped to [0, 1]");
-    w.field("sobol", "percentile bootstrap, or t over replicates").end_object();
-    w.key("status").begin_object().field("ok", s.ok).field("failed", s.failed).field("not_run", s.pending).end_object();
-    if (!s.complete) w.key("resume").begin_object().field("rows_remaining", s.pending).field("command", resume_command(s)).end_object();
+// "scalars": the statistics of each scalar, with the interval method.
+void write_scalars_json(io::JsonWriter& w, const Summary& s) {
     w.key("scalars").begin_object();
     for (const auto& x : s.scalars) {
         w.key(x.name).begin_object();
@@ -124,6 +104,10 @@ void print_json(const Summary& s, bool all) {
         w.end_object();
     }
     w.end_object();
+}
+
+// "orbit" (with P(seizure) and the motion over time) and "exceed".
+void write_orbit_json(io::JsonWriter& w, const Summary& s) {
     if (!s.classes.empty()) {
         w.key("orbit").begin_object();
         w.field("classes", s.classes).field("counts", s.counts).field("probability", s.prob);
@@ -151,6 +135,10 @@ void print_json(const Summary& s, bool all) {
         }
         w.end_array();
     }
+}
+
+// "conditional": {class: {scalar: {mean, std, n}}}.
+void write_conditional_json(io::JsonWriter& w, const Summary& s) {
     if (!s.conditional.empty()) {
         w.key("conditional").begin_object();
         std::vector<std::string> done;
@@ -168,7 +156,10 @@ void print_json(const Summary& s, bool all) {
         }
         w.end_object();
     }
-    write_sensitivity_table_json(w, s, all);
+}
+
+// "sensitivity": every stored estimate per output.
+void write_sensitivity_json(io::JsonWriter& w, const Summary& s) {
     w.key("sensitivity").begin_object();
     for (const auto& z : s.sens) {
         w.key(z.output).begin_object().field("names", z.names);
@@ -191,6 +182,35 @@ void print_json(const Summary& s, bool all) {
         w.end_object();
     }
     w.end_object();
+}
+
+void print_json(const Summary& s, bool all) {
+    io::JsonWriter w(2);
+    w.begin_object();
+    w.field("file", s.file).field("tribomc_version", s.version).field("git_commit", s.commit);
+    w.field("design", s.design).field("seed", s.seed).field("n_samples", s.n_samples).field("n_ranks", s.n_ranks);
+    w.field("complete", s.complete).field("wall_seconds", s.wall);
+    w.field("units", s.physical_units ? "physical" : "dimensionless");
+    if (s.physical_units) {
+        w.field("conversion", s.per_sample ? "per_sample" : "nominal").field("scales_source", s.scales_source);
+        w.key("scales").begin_object();
+        for (const auto& r : s.scale_ranges) {
+            w.key(r.name).begin_object().field("unit", r.unit).field("nominal", r.nominal);
+            w.field("min", std::isfinite(r.min) ? r.min : NAN).field("max", std::isfinite(r.max) ? r.max : NAN).end_object();
+        }
+        w.end_object();
+    }
+    w.key("intervals").begin_object();  // which interval each kind of number carries (docs/sensitivity.md)
+    w.field("probability", "Wilson score (classes, exceedances, timeline, survival pointwise)");
+    w.field("mean", "Student t; for a fraction (stick_fraction, rest_fraction) clipped to [0, 1]");
+    w.field("sobol", "percentile bootstrap, or t over replicates").end_object();
+    w.key("status").begin_object().field("ok", s.ok).field("failed", s.failed).field("not_run", s.pending).end_object();
+    if (!s.complete) w.key("resume").begin_object().field("rows_remaining", s.pending).field("command", resume_command(s)).end_object();
+    write_scalars_json(w, s);
+    write_orbit_json(w, s);
+    write_conditional_json(w, s);
+    write_sensitivity_table_json(w, s, all);
+    write_sensitivity_json(w, s);
     if (!s.regime_most_likely.empty()) {
         w.key("regime").begin_object().field("inputs", s.regime_inputs).field("classes", s.regime_classes);
         w.field("bins", std::vector<std::int64_t>{s.regime_nx, s.regime_ny}).field("most_likely", s.regime_most_likely);
