@@ -56,6 +56,18 @@ foreach(room model solver uq io ensemble cli hardening)
   endif()
 endforeach()
 
+# The registration above, read back from CTest (issue 17, defect 4): each TEST_CASE once, with the
+# whole environment, and the label long exactly for the [long] ones.
+set(_catch_exes)
+foreach(room model solver uq io ensemble cli hardening)
+  if(TARGET test_${room})
+    list(APPEND _catch_exes $<TARGET_FILE:test_${room}>)
+  endif()
+endforeach()
+add_test(NAME "tests: every Catch test is registered once, with the OMPI environment, and [long] ones labelled long"
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/registration/check_registration.py ${CMAKE_CTEST_COMMAND}
+                 ${CMAKE_BINARY_DIR} ${_catch_exes})
+
 # The documentation links only to files in the repository (issue 18): every relative link and
 # anchor in README.md and docs/*.md resolves.
 add_test(NAME "docs: every relative link in README.md and docs/*.md resolves inside the repository"

@@ -159,7 +159,7 @@ TEST_CASE("A staging record with a flipped byte fails its CRC and ends the scan 
     fs::remove_all(dir);
 }
 
-TEST_CASE("Duplicate staged records of a sample: the last run's wins; run ids count up; foreign files are ignored") {
+TEST_CASE("Duplicate staged records of a sample: the last run's wins, run ids count up, foreign files are ignored") {
     const std::string dir = fresh_dir("dup");
     CHECK(next_run_id(dir) == 1);
     CHECK(next_run_id(dir + "/absent") == 1);

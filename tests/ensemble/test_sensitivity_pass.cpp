@@ -187,7 +187,7 @@ TEST_CASE("settled_impact_speeds keeps |v| of the impacts in the window, the las
     CHECK_THROWS_AS(settled_impact_speeds(tau, kind, std::vector<double>{1.0}, 0.0), std::invalid_argument);
 }
 
-TEST_CASE("write_entries leaves out non-finite entries and writes string entries; pack keeps strings") {
+TEST_CASE("write_entries leaves out non-finite entries and writes string entries, and pack keeps strings") {
     const std::string path = temp_path("entries.h5");
     std::filesystem::remove(path);
     std::vector<SummaryEntry> e(4);

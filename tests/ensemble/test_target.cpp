@@ -33,7 +33,7 @@ upper = 0.015
 }
 }  // namespace
 
-TEST_CASE("Target batches double the base samples up to the budget; saltelli batches are whole base indices") {
+TEST_CASE("Target batches double the base samples up to the budget, and saltelli batches are whole base indices") {
     const TargetPlan mc = plan_target(scene("kind = \"mc\"\nsamples = 100", "output = \"p_max\"\nci_halfwidth = 0.01\nbudget = 1000"));
     CHECK(mc.enabled);
     CHECK(mc.batches == std::vector<std::int64_t>{100, 200, 400, 800});

@@ -205,7 +205,7 @@ TEST_CASE("classify: the timeline windows tile the horizon, each with its own ma
     for (int k = 2; k < 10; ++k) CHECK(o.timeline[static_cast<std::size_t>(k)] == OrbitClass::runaway);
 }
 
-TEST_CASE("classify: a mark at a window edge belongs to both windows; marks out of order are sorted", "[classify]") {
+TEST_CASE("classify: a mark at a window edge belongs to both windows, and marks out of order are sorted", "[classify]") {
     solver::ClassifyOptions opt;
     opt.timeline = 2;
     // impacts at 0, 2.5, 5, 7.5, 10: [0, 5] and [5, 10] each hold three of them

@@ -262,7 +262,7 @@ TEST_CASE("heat: short-time asymptotics of eq. 26", "[heat]") {
     }
 }
 
-TEST_CASE("heat: modal truncation orders (p ~ M^-3, theta ~ M^-1; memory tail ~ M^-3)", "[heat]") {
+TEST_CASE("heat: modal truncation orders (p ~ M^-3, theta ~ M^-1, memory tail ~ M^-3)", "[heat]") {
     OnOff ref(HeatParams{10.0, 0.1, 0.2});
     const std::vector<double> times = {0.5, 1.0 + 1e-6, 1.0 + 1e-4};
     auto errs = [&](int M, Tail tail, double& ep, double& et_steady, double& et_jump) {

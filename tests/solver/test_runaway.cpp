@@ -170,7 +170,7 @@ TEST_CASE("With wear the runaway threshold moves above g = 1", "[runaway]") {
     CHECK(solver::solve(resting(1.7, 0.01, 2000.0)).orbit.cls == OrbitClass::runaway);
 }
 
-TEST_CASE("solver.p_runaway = inf switches the detection off; heat off never runs away", "[runaway]") {
+TEST_CASE("solver.p_runaway = inf switches the detection off, and heat off never runs away", "[runaway]") {
     auto pr = resting(1.5, 0.0, 40.0);
     pr.solver.p_runaway = INFINITY;
     const auto r = solver::solve(pr);
