@@ -21,6 +21,7 @@
 #include "tribomc/io/json.hpp"
 #include "tribomc/model/errors.hpp"
 #include "tribomc/model/test_models.hpp"
+#include "tribomc/solver/option_ranges.hpp"
 #include "tribomc/uq/design.hpp"
 #include "tribomc/uq/distributions.hpp"
 
@@ -252,25 +253,11 @@ void check_solver(const Scene& s) {
         throw ConfigError("solver.path", "\"closed_form\"", "\"auto\" or \"rk\" when the pressure varies in time",
                           fmt::format("the closed-form path needs constant pressure, but {}", why));
     }
+    // Every option against the solver's own ranges, and the direct method's cost bound
+    // (horizon/direct_step <= 2e6): the same function the solver calls, so `check` accepts
+    // exactly what every sample runs with.
+    solver::validate(o, e.heat);
     const double H = o.horizon;
-    // The direct heat method's cost bound (src/solver/heat_direct.cpp checks it per sample too):
-    // O((horizon/step)^2) work, so horizon/direct_step <= 2e6, and direct_step <= 1. Checked
-    // here so a scene that every sample would reject fails at `check`, not after the launch.
-    if (e.heat && o.heat == solver::HeatMethod::Direct) {
-        constexpr double kMaxDirectSteps = 2e6;
-        const double lo = H / kMaxDirectSteps;
-        const std::string range =
-            lo <= 1.0 ? fmt::format("{} <= direct_step <= 1: horizon/direct_step <= 2e6 for solver.horizon = {}, as the "
-                                    "direct heat method's cost grows with (horizon/step)^2",
-                                    format_number(lo), format_number(H))
-                      : fmt::format("none with solver.horizon = {} > 2e6: use solver.heat = \"modal\" or \"pde\"",
-                                    format_number(H));
-        if (!(o.direct_step <= 1.0))
-            throw ConfigError("solver.direct_step", format_number(o.direct_step), range, "larger than 1");
-        if (H / o.direct_step > kMaxDirectSteps)
-            throw ConfigError("solver.direct_step", format_number(o.direct_step), range,
-                              fmt::format("{} steps over the horizon, more than 2e6", format_number(H / o.direct_step)));
-    }
     const auto& c = s.problem.classify;
     if (c.window > H)
         throw ConfigError("classify.window", format_number(c.window),

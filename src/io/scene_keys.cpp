@@ -16,6 +16,7 @@
 #include "tribomc/model/physical.hpp"
 #include "tribomc/model/units.hpp"
 #include "tribomc/model/ranges.hpp"
+#include "tribomc/solver/option_ranges.hpp"
 #include "tribomc/solver/result.hpp"
 
 namespace tribomc::io::detail {
@@ -366,10 +367,23 @@ const std::vector<Key<Scene>>& effects_keys() {
 
 // ---- [solver] [classify] [outputs] ---------------------------------------------------------------
 
+// The [solver] ranges are the solver's own (tribomc/solver/option_ranges.hpp), so that a value
+// accepted here is one the solver runs with.
+Range solver_range(const char* name) {
+    const auto& r = solver::option_range(name);
+    return Range{r.lo, r.hi, r.lo_open, r.hi_open, r.allow_inf};
+}
+
+template <class T, class F>
+Key<T> solver_int_key(std::string name, F field, std::string doc) {
+    const auto& r = solver::option_range(name);
+    const long long hi = std::isfinite(r.hi) ? static_cast<long long>(r.hi) : kMaxLong;
+    return int_key<T>(std::move(name), field, static_cast<long long>(r.lo), hi, std::move(doc));
+}
+
 // solver.p_runaway (docs/runaway.md §4): unset means 100·max h_U, inf switches the detection off.
 Key<SolverOptions> p_runaway_key() {
-    Range r = gt(0.0);
-    r.allow_inf = true;
+    const Range r = solver_range("p_runaway");
     Key<SolverOptions> k = real_key<SolverOptions>(
         "p_runaway", [](SolverOptions& o) -> double& { return o.p_runaway; }, r,
         "contact pressure whose rise through it ends a heated sample as runaway (thermal runaway, the model's seizure; "
@@ -388,64 +402,64 @@ const std::vector<Key<SolverOptions>>& solver_keys() {
     using solver::HeatTail;
     using solver::MechanicsPath;
     static const std::vector<Key<S>> keys = {
-        time_key<S>("horizon", [](S& o) -> double& { return o.horizon; }, Range{0.0, 1e9, true, false},
+        time_key<S>("horizon", [](S& o) -> double& { return o.horizon; }, solver_range("horizon"),
                     "end of the time horizon tau_end (a time in seconds: mapped with the nominal t_star)"),
         choice_key<S, MechanicsPath>("path", [](S& o) -> MechanicsPath& { return o.path; },
                                      {{"auto", MechanicsPath::Auto},
                                       {"closed_form", MechanicsPath::ClosedForm},
                                       {"rk", MechanicsPath::RK}},
                                      "mechanics integrator: closed form where p is constant (auto), or forced"),
-        real_key<S>("rtol", [](S& o) -> double& { return o.rtol; }, open(0.0, 1.0),
+        real_key<S>("rtol", [](S& o) -> double& { return o.rtol; }, solver_range("rtol"),
                     "relative local error tolerance of the Runge-Kutta path (DOP853)"),
-        real_key<S>("atol", [](S& o) -> double& { return o.atol; }, gt(0.0),
+        real_key<S>("atol", [](S& o) -> double& { return o.atol; }, solver_range("atol"),
                     "absolute local error tolerance of the Runge-Kutta path"),
-        real_key<S>("h_max", [](S& o) -> double& { return o.h_max; }, gt(0.0), "largest Runge-Kutta step"),
-        real_key<S>("fixed_step", [](S& o) -> double& { return o.fixed_step; }, ge(0.0),
+        real_key<S>("h_max", [](S& o) -> double& { return o.h_max; }, solver_range("h_max"), "largest Runge-Kutta step"),
+        real_key<S>("fixed_step", [](S& o) -> double& { return o.fixed_step; }, solver_range("fixed_step"),
                     "fixed Runge-Kutta step, every step accepted (0: adaptive); for convergence and work-precision studies"),
         choice_key<S, HeatMethod>("heat", [](S& o) -> HeatMethod& { return o.heat; },
                                   {{"modal", HeatMethod::Modal}, {"pde", HeatMethod::PDE}, {"direct", HeatMethod::Direct}},
                                   "heat method: Bessel modes, radial method of lines, or the direct Volterra sum"),
-        int_key<S>("modes", [](S& o) -> int& { return o.modes; }, 1, 100000, "number of heat modes M (modal method)"),
+        solver_int_key<S>("modes", [](S& o) -> int& { return o.modes; }, "number of heat modes M (modal method)"),
         choice_key<S, HeatTail>("tail", [](S& o) -> HeatTail& { return o.tail; },
                                 {{"none", HeatTail::None}, {"quasistatic", HeatTail::QuasiStatic}, {"memory", HeatTail::Memory}},
                                 "correction for the heat modes beyond M"),
-        int_key<S>("pde_points", [](S& o) -> int& { return o.pde_points; }, 3, 100000,
+        solver_int_key<S>("pde_points", [](S& o) -> int& { return o.pde_points; },
                    "radial grid points of the PDE heat method"),
         choice_key<S, solver::HeatStep>("heat_step", [](S& o) -> solver::HeatStep& { return o.heat_step; },
                                         {{"collocation", solver::HeatStep::Collocation}, {"rk", solver::HeatStep::RK}},
                                         "heat coupling step (modal, pde): Gauss-Lobatto collocation with exact kernel weights, "
                                         "or DOP853 with an in-step flux model (direct: always DOP853)"),
-        int_key<S>("colloc_nodes", [](S& o) -> int& { return o.colloc_nodes; }, 3, 12,
+        solver_int_key<S>("colloc_nodes", [](S& o) -> int& { return o.colloc_nodes; },
                    "Gauss-Lobatto nodes per collocation step (heat_step = \"collocation\")"),
         bool_key<S>("colloc_sqrt_start", [](S& o) -> bool& { return o.colloc_sqrt_start; },
                     "the collocation step after a flux jump (an impact, tau = 0) as a polynomial in sqrt(tau - tau_event)"),
-        int_key<S>("colloc_sqrt_nodes", [](S& o) -> int& { return o.colloc_sqrt_nodes; }, 3, 12,
+        solver_int_key<S>("colloc_sqrt_nodes", [](S& o) -> int& { return o.colloc_sqrt_nodes; },
                    "Gauss-Lobatto nodes of that first step in sqrt(tau - tau_event)"),
-        real_key<S>("colloc_rtol", [](S& o) -> double& { return o.colloc_rtol; }, Range{1e-13, 1e-2, false, false},
+        real_key<S>("colloc_rtol", [](S& o) -> double& { return o.colloc_rtol; }, solver_range("colloc_rtol"),
                     "relative local error tolerance of the collocation step (absolute: 1e-2 of it)"),
-        real_key<S>("heat_ode_rate", [](S& o) -> double& { return o.heat_ode_rate; }, gt(0.0),
+        real_key<S>("heat_ode_rate", [](S& o) -> double& { return o.heat_ode_rate; }, solver_range("heat_ode_rate"),
                     "heat kernel states with rate <= this are Runge-Kutta states, faster ones are advanced exactly"),
-        real_key<S>("heat_stability", [](S& o) -> double& { return o.heat_stability; }, Range{0.0, 6.0, true, false},
+        real_key<S>("heat_stability", [](S& o) -> double& { return o.heat_stability; }, solver_range("heat_stability"),
                     "largest rate*step of the heat states the Runge-Kutta path integrates"),
-        int_key<S>("heat_flux_nodes", [](S& o) -> int& { return o.heat_flux_nodes; }, 2, 20,
+        solver_int_key<S>("heat_flux_nodes", [](S& o) -> int& { return o.heat_flux_nodes; },
                    "Chebyshev points per step for the heat flux polynomial of the exact update"),
-        int_key<S>("heat_predictor", [](S& o) -> int& { return o.heat_predictor; }, 0, 4,
+        solver_int_key<S>("heat_predictor", [](S& o) -> int& { return o.heat_predictor; },
                    "probe moments of the in-step heat flux model of the fast states (0: linear interpolation)"),
-        real_key<S>("tail_tmin", [](S& o) -> double& { return o.tail_tmin; }, Range{0.0, 1.0, true, false},
+        real_key<S>("tail_tmin", [](S& o) -> double& { return o.tail_tmin; }, solver_range("tail_tmin"),
                     "memory tail: shortest time after a flux jump that its pseudo-modes resolve"),
-        real_key<S>("tail_ratio", [](S& o) -> double& { return o.tail_ratio; }, gt(1.0),
+        real_key<S>("tail_ratio", [](S& o) -> double& { return o.tail_ratio; }, solver_range("tail_ratio"),
                     "memory tail: ratio of the geometric panels in mu"),
-        int_key<S>("tail_nodes", [](S& o) -> int& { return o.tail_nodes; }, 1, 20,
+        solver_int_key<S>("tail_nodes", [](S& o) -> int& { return o.tail_nodes; },
                    "memory tail: Gauss-Legendre nodes per panel"),
-        real_key<S>("direct_step", [](S& o) -> double& { return o.direct_step; }, gt(0.0),
+        real_key<S>("direct_step", [](S& o) -> double& { return o.direct_step; }, solver_range("direct_step"),
                     "direct heat method: step of the uniform history grid (error ~ step^2, cost ~ (horizon/step)^2)"),
-        int_key<S>("max_events", [](S& o) -> long& { return o.max_events; }, 1, kMaxLong,
+        solver_int_key<S>("max_events", [](S& o) -> long& { return o.max_events; },
                    "events per sample before the sample ends as failed"),
-        real_key<S>("max_event_rate", [](S& o) -> double& { return o.max_event_rate; }, gt(0.0),
+        real_key<S>("max_event_rate", [](S& o) -> double& { return o.max_event_rate; }, solver_range("max_event_rate"),
                     "events per unit tau (windows of length 1) before the sample ends as failed"),
-        int_key<S>("max_steps", [](S& o) -> long& { return o.max_steps; }, 1, kMaxLong,
+        solver_int_key<S>("max_steps", [](S& o) -> long& { return o.max_steps; },
                    "integrator steps per sample before the sample ends as failed"),
-        real_key<S>("chatter_speed", [](S& o) -> double& { return o.chatter_speed; }, open(0.0, 1.0),
+        real_key<S>("chatter_speed", [](S& o) -> double& { return o.chatter_speed; }, solver_range("chatter_speed"),
                     "rebound speed below which impacts at a stop are summed as a chatter sequence (<= 1e-4 keeps results "
                     "independent of it)"),
         p_runaway_key(),

@@ -53,6 +53,7 @@
 #include "tribomc/solver/heat.hpp"
 #include "tribomc/solver/heat_coupling.hpp"
 #include "tribomc/solver/heat_direct.hpp"
+#include "tribomc/solver/option_ranges.hpp"
 #include "psi.hpp"
 
 namespace tribomc::solver {
@@ -1320,10 +1321,9 @@ std::unique_ptr<Coupling> make_heat_coupling(const model::Params& p, const model
     validate(kn);
     const heat::HeatParams hp{p.Bi, p.omega_t, p.gamma1};
     const bool colloc = o.heat_step == HeatStep::Collocation;
-    if (o.heat == HeatMethod::Modal && (o.modes < 1 || o.modes > 100000))
-        throw ConfigError("solver.modes", std::to_string(o.modes), "1 <= modes <= 100000");
-    if (o.heat == HeatMethod::PDE && (o.pde_points < 4 || o.pde_points > 400))
-        throw ConfigError("solver.pde_points", std::to_string(o.pde_points), "4 <= pde_points <= 400");
+    // The ranges are option_ranges.cpp's, the same the scene parser and `check` apply.
+    if (o.heat == HeatMethod::Modal) check_option("modes", o.modes);
+    if (o.heat == HeatMethod::PDE) check_option("pde_points", o.pde_points);
     if (o.heat == HeatMethod::Direct) return make_direct_coupling(p, e, o);  // heat_direct.cpp: O(N²) product integration
     // Everything the shared kernel part depends on, exactly (%a).
     char key[512];
@@ -1360,18 +1360,13 @@ std::unique_ptr<Coupling> make_heat_coupling(const model::Params& p, const model
 }
 
 void validate(const HeatCouplingKnobs& kn) {
-    if (!(kn.ode_rate > 0.0)) throw ConfigError("solver.heat_ode_rate", format_number(kn.ode_rate), "> 0");
-    if (kn.flux_nodes < 2 || kn.flux_nodes > 20)
-        throw ConfigError("solver.heat_flux_nodes", std::to_string(kn.flux_nodes), "2 <= heat_flux_nodes <= 20");
-    if (kn.predictor < 0 || kn.predictor > 4)
-        throw ConfigError("solver.heat_predictor", std::to_string(kn.predictor), "0 <= heat_predictor <= 4");
-    if (!(kn.stability > 0.0) || kn.stability > 6.0)
-        throw ConfigError("solver.heat_stability", format_number(kn.stability), "0 < heat_stability <= 6");
-    if (!(kn.tail_tmin > 0.0) || kn.tail_tmin > 1.0)
-        throw ConfigError("solver.tail_tmin", format_number(kn.tail_tmin), "0 < tail_tmin <= 1");
-    if (!(kn.tail_ratio > 1.0)) throw ConfigError("solver.tail_ratio", format_number(kn.tail_ratio), "> 1");
-    if (kn.tail_nodes < 1 || kn.tail_nodes > 20)
-        throw ConfigError("solver.tail_nodes", std::to_string(kn.tail_nodes), "1 <= tail_nodes <= 20");
+    check_option("heat_ode_rate", kn.ode_rate);
+    check_option("heat_flux_nodes", kn.flux_nodes);
+    check_option("heat_predictor", kn.predictor);
+    check_option("heat_stability", kn.stability);
+    check_option("tail_tmin", kn.tail_tmin);
+    check_option("tail_ratio", kn.tail_ratio);
+    check_option("tail_nodes", kn.tail_nodes);
 }
 
 }  // namespace tribomc::solver

@@ -13,6 +13,7 @@
 #include <string>
 
 #include "tribomc/model/errors.hpp"
+#include "tribomc/solver/option_ranges.hpp"
 
 namespace tribomc::solver::heat {
 
@@ -440,11 +441,8 @@ private:
 
 std::unique_ptr<Coupling> make_direct_coupling(const model::Params& p, const model::Effects& e,
                                                const SolverOptions& o) {
-    if (!(o.direct_step > 0.0) || !(o.direct_step <= 1.0))
-        throw ConfigError("solver.direct_step", format_number(o.direct_step), "0 < direct_step <= 1");
-    if (o.horizon / o.direct_step > 2e6)
-        throw ConfigError("solver.direct_step", format_number(o.direct_step),
-                          "horizon/direct_step <= 2e6 (the direct method costs O((horizon/step)^2))");
+    check_option("direct_step", o.direct_step);  // option_ranges.cpp, as `check` applies them
+    check_direct_step(o);
     heat::DirectOptions d;
     d.step = o.direct_step;
     return std::make_unique<DirectCoupling>(p, e.wear, d, o.horizon);

@@ -1,7 +1,7 @@
 #!/usr/bin/python3
 """Bad input at the command line, whole-program (issue 6 item 1; docs/hardening.md).
 
-Every case (105) runs the built `tribomc` binary (`run` under `mpirun -q -n 2`) on a bad scene, a bad
+Every case (109) runs the built `tribomc` binary (`run` under `mpirun -q -n 2`) on a bad scene, a bad
 --set value, a bad option or a bad output path, and asserts what the issue asks of every one:
 
   * exit status 2;
@@ -145,6 +145,12 @@ CASES = [
      ["solver.direct_step = 1e-05", "more than 2e6", "5e-05 <= direct_step <= 1", "solver.horizon = 100"]),
     ("check", "direct heat step above 1", ["T", "check", "direct.toml", "--set", "solver.direct_step=2"],
      ["solver.direct_step = 2", "larger than 1", "direct_step <= 1"]),
+    # issue 17 defect 2: check took 3 <= pde_points <= 100000, the heat coupling 4..400, so every
+    # sample of an accepted scene failed; now check, solve and run all refuse it up front.
+    ("check", "PDE points above what the heat coupling runs", ["T", "check", "direct.toml", "--set", "solver.heat=pde",
+     "--set", "solver.pde_points=500"], ["solver.pde_points = 500", "out of range", "4 <= pde_points <= 400"]),
+    ("check", "PDE points below what the heat coupling runs", ["T", "check", "direct.toml", "--set", "solver.heat=pde",
+     "--set", "solver.pde_points=3"], ["solver.pde_points = 3", "out of range", "4 <= pde_points <= 400"]),
     # ---- check: physical scenes (issue 15): unit slips caught with the right key, SI limits -------
     ("check", "U0 in um typed as m", ["T", "check", "bronze.toml", "--set", "physical.U0=0.2"],
      ["physical.U0 = 0.2", "an interference of 0.2 m", "in um? 0.2 um = 2e-7 m", 'physical.unchecked = ["U0"]']),
@@ -182,6 +188,8 @@ CASES = [
     ("solve", "bad scene", ["T", "solve", "unknown-key.toml"], ["solver.horizn = 50", "did you mean solver.horizon?"]),
     ("solve", "--set out of range", ["T", "solve", "bush.toml", "--set", "model.omega_t=-1"],
      ["model.omega_t = -1", "omega_t > 0"]),
+    ("solve", "PDE points above what the heat coupling runs", ["T", "solve", "direct.toml", "--set", "solver.heat=pde",
+     "--set", "solver.pde_points=500"], ["solver.pde_points = 500", "4 <= pde_points <= 400"]),
     ("solve", "--times not a number", ["T", "solve", "bush.toml", "--times", "1,abc"], ["--times = abc", "finite times >= 0"]),
     ("solve", "--times negative", ["T", "solve", "bush.toml", "--times", "-1"], ["--times = -1", "finite times >= 0"]),
     ("solve", "--times after the horizon", ["T", "solve", "bush.toml", "--times", "5,1e9"], ["--times", "1e+09", "horizon"]),
@@ -245,6 +253,9 @@ CASES = [
     ("run", "direct heat step too small for the horizon",
      ["RUN", "direct.toml", "--set", "solver.direct_step=1e-5", "--out", "r5.h5"],
      ["solver.direct_step = 1e-05", "more than 2e6"], {"absent": ["r5.h5", "r5.h5.tmp"]}),
+    ("run", "PDE points above what the heat coupling runs",
+     ["RUN", "direct.toml", "--set", "solver.heat=pde", "--set", "solver.pde_points=500", "--out", "r8.h5"],
+     ["solver.pde_points = 500", "4 <= pde_points <= 400"], {"absent": ["r8.h5", "r8.h5.tmp"]}),
     ("run", "--min-chunk above --max-chunk", ["RUN", "ishigami.toml", "--out", "r6.h5", "--min-chunk", "100", "--max-chunk", "10"],
      ["--min-chunk = 100", "--max-chunk = 10"], {"absent": ["r6.h5", "r6.h5.tmp"]}),
     ("run", "--set that overflows", ["RUN", "ishigami.toml", "--set", "design.samples=99999999999999999999", "--out", "r7.h5"],
