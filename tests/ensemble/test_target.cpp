@@ -118,3 +118,39 @@ TEST_CASE("The monitor stops when the width reaches the goal, or at the budget, 
         if (e.path == "convergence/stop") stop_budget = e.s.at(0) == "budget";
     CHECK(stop_budget);
 }
+
+TEST_CASE("The monitor stops as soon as the goal is met, batches before the budget", "[target]") {
+    // Budget 6400: batches 100, 200, …, 6400. A standard-normal output's half-width 1.96/√N
+    // (t-quantile ≈ 1.96 here) is 0.069 at N = 800 and 0.049 at N = 1600 — the goal 0.05 is met
+    // at the fifth batch of seven, and the monitor must stop there, not run on to the budget.
+    const io::Scene s = scene("kind = \"mc\"\nsamples = 100", "output = \"p_max\"\nci_halfwidth = 0.05\nbudget = 6400");
+    const TargetPlan plan = plan_target(s);
+    REQUIRE(plan.batches == std::vector<std::int64_t>{100, 200, 400, 800, 1600, 3200, 6400});
+    TargetMonitor t(s.target, plan);
+    uq::Moments m;
+    const uq::Philox rng(7, uq::Stream::MC);
+    std::int64_t n = 0;
+    std::vector<bool> stops;
+    for (std::int64_t target : plan.batches) {
+        for (; n < target; ++n) {
+            const double u1 = rng.uniform(static_cast<std::uint64_t>(n), 0), u2 = rng.uniform(static_cast<std::uint64_t>(n), 1);
+            m.add(std::sqrt(-2 * std::log(u1)) * std::cos(2 * std::numbers::pi * u2));
+        }
+        const double w = mean_ci_halfwidth(m, 0.95);
+        // t_{0.975, ν} by its Cornish–Fisher expansion in 1/ν (Abramowitz & Stegun 26.7.5), to
+        // ~3e-6 at ν = 99: an independent check of the width the monitor is given.
+        const double z = 1.959963984540054, nu = static_cast<double>(n - 1);
+        const double t975 = z + (z * z * z + z) / (4 * nu) + (5 * std::pow(z, 5) + 16 * z * z * z + 3 * z) / (96 * nu * nu);
+        CHECK(w == Approx(t975 * std::sqrt(m.variance()) / std::sqrt(static_cast<double>(n))).epsilon(1e-5));
+        stops.push_back(t.record(n, w, 0.1 * static_cast<double>(n)));
+        if (stops.back()) break;
+    }
+    CHECK(stops == std::vector<bool>{false, false, false, false, true});
+    CHECK(n == 1600);
+    CHECK(t.batches_done() == 5);
+    CHECK(t.met());
+    bool stop_met = false;
+    for (const auto& e : t.entries())
+        if (e.path == "convergence/stop") stop_met = e.s.at(0) == "met";
+    CHECK(stop_met);
+}

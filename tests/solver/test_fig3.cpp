@@ -101,10 +101,11 @@ TEST_CASE("fig3: modal and PDE methods agree to 1e-6 in p and theta(1,.) at defa
         for (std::size_t i = 0; i < m.events.size(); ++i) CHECK(m.events[i].tau == Approx(p.events[i].tau).margin(1e-7));
         CHECK(m.work.modes == 60);
         CHECK(p.work.modes == 48);
-        // The speed target of issue 3: hundreds of steps, not thousands (was 4885 + 1024 rejected),
-        // and no cascade of rejected steps after each impact (was ~10 per impact: 213 for 19;
-        // now the first step after an event starts from the last event's accepted size).
-        CHECK(m.work.steps < 800);
+        // No cascade of rejected steps after each impact (was ~10 per impact: 213 for 19; now
+        // the first step after an event starts from the last event's accepted size). The step
+        // count itself is a cost, not a correctness property: bench/bench_heat.cpp reports it
+        // (counter `steps` of BM_Fig3_Modal and BM_Fig3_Modal_Wear; issue 3's target was
+        // hundreds, not the 4885 + 1024 rejected of then), where a slowdown is measured.
         CHECK(m.work.rejected_steps <= 3 * m.work.events);
     }
 }

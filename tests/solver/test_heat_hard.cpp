@@ -4,8 +4,10 @@
 // collocation step (the default) agreeing with the DOP853 step to the same.
 // The 10^4 horizon is tagged [long].
 #include <catch2/catch.hpp>
+#include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -66,6 +68,26 @@ Pair both(solver::Problem pr, int pde_points = 48, double tol = 1e-6) {
     return r;
 }
 
+// An upper bound on p from the Volterra form (MODEL.md eq. 22): p − h_U = (2γ1/ω̃)∫Ġ_p(τ − ξ)Q(ξ)dξ
+// with Ġ_p ≥ 0 and decreasing from Ġ_p(0) = ω̃ (eq. 26) to G_p(∞) = 0.5/Bi, so
+// G_p(τ) ≤ min(ω̃τ, 0.5/Bi); and Q = Ψ(v)|ω1 − v|p ≤ (1 + εω1)·max|ω1 − v|·p_max (Ψ ≤ Ψ(ω1)).
+// Hence p_max ≤ 1/(1 − (2γ1/ω̃)·min(ω̃τ, 0.5/Bi)·g_max) (h_U = 1, no wear). max|ω1 − v| is taken
+// over the grid and the impact speeds, plus what v can change between grid points,
+// |φ̈|·Δτ/2 with |φ̈| ≤ ω0² + (1 + εω1)·p_max. Infinite when the bound says nothing.
+double p_max_bound(const solver::Problem& pr, const solver::SampleResult& r) {
+    const auto& m = pr.params;
+    const double psi_max = 1.0 + m.eps * m.omega1;
+    const double dt = (pr.outputs.grid_stop - pr.outputs.grid_start) / (pr.outputs.grid_points - 1);
+    double slip = 0.0;
+    for (double v : r.series.v) slip = std::max(slip, std::fabs(m.omega1 - v));
+    for (const auto& e : r.events)
+        for (double v : {e.v_before, e.v_after})
+            if (std::isfinite(v)) slip = std::max(slip, std::fabs(m.omega1 - v));
+    slip += 0.5 * dt * (m.omega0_sq + psi_max * r.scalars.p_max);
+    const double gain = 2.0 * m.gamma1 / m.omega_t * std::min(m.omega_t * pr.solver.horizon, 0.5 / m.Bi) * psi_max * slip;
+    return gain < 1.0 ? 1.0 / (1.0 - gain) : std::numeric_limits<double>::infinity();
+}
+
 solver::Problem short_fig3(double horizon) {
     auto pr = fig3();
     pr.solver.horizon = horizon;
@@ -86,7 +108,9 @@ TEST_CASE("heat hard: Biot numbers 1e-3 and 1e3", "[heat][hard]") {
     hi.params.Bi = 1e3;  // the surface stays near the ambient: θ small, p close to h_U
     const auto b = both(hi);
     CHECK(b.modal.scalars.theta_max < 0.05);
-    CHECK(b.modal.scalars.p_max > 1.0);
+    INFO("p_max " << b.modal.scalars.p_max << ", bound " << p_max_bound(hi, b.modal));
+    CHECK(b.modal.scalars.p_max < p_max_bound(hi, b.modal));  // 0.5/Bi: p stays within ~1 % of h_U
+    CHECK(p_max_bound(hi, b.modal) < 1.02);
 }
 
 TEST_CASE("heat hard: thermal time scales omega_t = 1e-3 and 10", "[heat][hard]") {
@@ -96,7 +120,9 @@ TEST_CASE("heat hard: thermal time scales omega_t = 1e-3 and 10", "[heat][hard]"
     // The thermal layer is thin (√(ω̃τ) ≲ 0.1): the PDE method's default 48 points leave θ off by
     // 4e-5 (measured against 200 modes at rtol 1e-12), 96 points by 6e-9; the modal default by 1.5e-7.
     const auto a = both(slow, 96);
-    CHECK(a.modal.scalars.p_max > 1.0);
+    INFO("p_max " << a.modal.scalars.p_max << ", bound " << p_max_bound(slow, a.modal));
+    CHECK(a.modal.scalars.p_max < p_max_bound(slow, a.modal));  // ω̃τ = 0.01: the heat has barely begun to act
+    CHECK(p_max_bound(slow, a.modal) < 1.5);
     auto fast = short_fig3(10.0);
     fast.params.omega_t = 10.0;  // no mode is slow enough to be an RK state: all exact, quasi-static
     fast.params.gamma1 = 2.0;    // steady p ≈ 1/(1 − γ1·g/(ω̃·Bi)) ≈ 1.05–1.1
@@ -111,7 +137,28 @@ TEST_CASE("heat hard: heat during a long stick phase and the rest at the stop th
     const auto r = both(pr);
     CHECK(has_event(r.modal, solver::EventKind::StickBegin));
     CHECK(r.modal.scalars.stick_fraction > 0.05);
-    // During stick g = 0: no heating, the shaft cools and p relaxes towards h_U.
+    // During stick g = 0 (MODEL.md: no sliding, no heating): the shaft only loses heat through
+    // the Robin surface, so the mean temperature, hence p = h_U + 2∫θ r dr, falls at every grid
+    // step inside a stick phase, and so does the surface temperature θ(1, ·).
+    for (const auto* run : {&r.modal, &r.pde}) {
+        const auto grid = pr.outputs.grid();
+        std::vector<std::pair<double, double>> sticks;
+        for (const auto& e : run->events) {
+            if (e.kind == solver::EventKind::StickBegin) sticks.push_back({e.tau, pr.solver.horizon});
+            if (e.kind == solver::EventKind::StickEnd && !sticks.empty()) sticks.back().second = e.tau;
+        }
+        int pairs = 0;
+        for (std::size_t j = 0; j + 1 < grid.size(); ++j)
+            for (const auto& [b, e] : sticks)
+                if (grid[j] > b && grid[j + 1] < e) {
+                    INFO("tau " << grid[j] << " in stick [" << b << ", " << e << "]");
+                    CHECK(run->series.p[j + 1] < run->series.p[j]);
+                    CHECK(run->series.theta[j + 1] < run->series.theta[j]);
+                    CHECK(run->series.p[j + 1] > 1.0);  // relaxes towards h_U, never below it
+                    ++pairs;
+                }
+        CHECK(pairs >= 10);  // measured: 19 grid steps inside the stick phases (401 points over tau = 30)
+    }
 }
 
 TEST_CASE("heat hard: heat during chatter and rest at the stop (impacts while the flux jumps)", "[heat][hard]") {
@@ -154,7 +201,12 @@ TEST_CASE("heat hard: horizon tau = 1e4", "[heat][hard][long]") {
     pr.outputs.grid_stop = 1e4;
     pr.outputs.grid_points = 1001;
     const auto r = both(pr);
-    CHECK(r.modal.scalars.p_final > 1.0);
+    // The bush rests at +1 from τ ≈ 173 (slip speed ω1, Ψ(0) = 1): Q = ω1·p is constant and by
+    // τ = 1e4 the modes have decayed (λ1 = μ1²ω̃ ≈ 0.47), so the steady Volterra form holds:
+    // p = 1 + (2γ1/ω̃)(0.5/Bi)·ω1·p = 1 + 0.5p → p = 2, and θ(1) = (γ1/ω̃)(1/Bi)·ω1·p = 1.
+    CHECK(r.modal.scalars.p_final == Approx(2.0).epsilon(1e-8));
+    CHECK(r.pde.scalars.p_final == Approx(2.0).epsilon(1e-6));
+    CHECK(r.modal.scalars.theta_final == Approx(1.0).epsilon(1e-6));
 }
 
 TEST_CASE("heat hard: a sample's result does not depend on the samples solved before it", "[heat][hard]") {

@@ -208,16 +208,30 @@ TEST_CASE("Stick is released when the spring wins, at |omega0^2 phi| = (1 + eps 
     CHECK(count_of(r, EventKind::Impact) == 0);
     CHECK(r.orbit.cls == OrbitClass::P0_stick);
     CHECK(r.orbit.period > 0.0);
-    // the release position: φ = (1 + εω1)/ω0²; recompute from the stick-begin position and duration
+    // The release position in closed form (MODEL.md "Motion", stick): φ_rel = (1 + εω1)·p/ω0², p = 1.
+    // During stick v = ω1, so φ rises linearly from a grid point inside the phase to the release.
     const auto begins = times_of(r, EventKind::StickBegin);
+    REQUIRE(begins.size() >= ends.size());
     const double cap = 1.0 + pr.params.eps * pr.params.omega1;
+    const double phi_release = cap / pr.params.omega0_sq;
+    const auto grid = pr.outputs.grid();
+    for (std::size_t i = 0; i < ends.size(); ++i) {
+        INFO("stick phase " << i << ": [" << begins[i] << ", " << ends[i] << "]");
+        REQUIRE(begins[i] < ends[i]);
+        // a grid point inside the stick phase, away from its ends
+        std::size_t j = 0;
+        while (j < grid.size() && !(grid[j] > begins[i] + 1e-6 && grid[j] < ends[i] - 1e-6)) ++j;
+        REQUIRE(j < grid.size());
+        CHECK(r.series.v[j] == Approx(pr.params.omega1).epsilon(1e-12));
+        // at release φ equals the closed-form position (the spring force equals the static capacity)
+        const double phi_end = r.series.phi[j] + pr.params.omega1 * (ends[i] - grid[j]);
+        CHECK(phi_end == Approx(phi_release).epsilon(1e-9));
+    }
     const auto r2 = solver::solve(rk(pr));
     REQUIRE(r2.ok());
     const auto ends2 = times_of(r2, EventKind::StickEnd);
     REQUIRE(ends2.size() == ends.size());
     for (std::size_t i = 0; i < ends.size(); ++i) CHECK(std::fabs(ends[i] - ends2[i]) < 1e-9);
-    (void)begins;
-    (void)cap;
     check_invariants(r);
 }
 
@@ -310,11 +324,40 @@ TEST_CASE("Hard cases stay numerically sound", "[mechanics][hard]") {
         pr.params.eps = 0.0;
         pr.params.x0 = 0.0;
         pr = with_grid(pr, 4001);
-        const auto r = solver::solve(pr);
-        REQUIRE(r.ok());
-        check_invariants(r);
-        for (const auto& e : r.events)
-            if (e.kind == EventKind::Impact) CHECK(std::fabs(e.v_before) < 1e-6);  // touches only
+        // Closed form with ε = 0 (Ψ = 1, p = 1, v < ω1 throughout): φ = (1 − cos √2τ)/2, which
+        // reaches φ = 1 with v = 0 at τ_n = (2n + 1)π/√2. Grazing: the bush touches the stop
+        // there and goes on unchanged — no rebound, no rest, no missed or spurious contact.
+        const double w = std::sqrt(2.0);
+        std::vector<double> touches;
+        for (double t = M_PI / w; t < pr.solver.horizon; t += 2.0 * M_PI / w) touches.push_back(t);
+        REQUIRE(touches.size() == 9);
+        pr.outputs.times = touches;
+        for (const auto& run : {pr, rk(pr)}) {  // the closed-form path and DOP853
+            INFO("path " << (run.solver.path == MechanicsPath::RK ? "rk" : "auto"));
+            const auto r = solver::solve(run);
+            REQUIRE(r.ok());
+            check_invariants(r);
+            const auto grid = pr.outputs.grid();
+            REQUIRE(r.series.phi.size() == grid.size());
+            double worst = 0.0;
+            for (std::size_t i = 0; i < grid.size(); ++i) {
+                worst = std::max(worst, std::fabs(r.series.phi[i] - 0.5 * (1.0 - std::cos(w * grid[i]))));
+                worst = std::max(worst, std::fabs(r.series.v[i] - 0.5 * w * std::sin(w * grid[i])));
+            }
+            CHECK(worst < 1e-9);
+            for (double t : touches) {  // φ(τ_n) = 1: the stop is reached, each time
+                const auto it = std::find(grid.begin(), grid.end(), t);
+                REQUIRE(it != grid.end());
+                CHECK(r.series.phi[static_cast<std::size_t>(it - grid.begin())] == Approx(1.0).margin(1e-12));
+            }
+            CHECK(count_of(r, EventKind::RestBegin) == 0);
+            for (const auto& e : r.events) {  // a recorded contact is a touch at some τ_n with v = 0
+                if (e.kind != EventKind::Impact) continue;
+                CHECK(std::fabs(e.v_before) < 1e-6);
+                const double d = std::fmod(e.tau, 2.0 * M_PI / w) - M_PI / w;
+                CHECK(std::fabs(d) < 1e-5);
+            }
+        }
     }
     SECTION("growing oscillation first touches the stop: the contact is not missed") {
         auto pr = fig2a(200.0);
@@ -537,7 +580,24 @@ TEST_CASE("Stick classes: P1_stick and P2_stick, with canonical patterns", "[mec
     REQUIRE(r.ok());
     CHECK(r.orbit.cls == OrbitClass::P1_stick);
     CHECK(r.orbit.pattern == "+s");
-    CHECK(r.scalars.period == Approx(3.00011).epsilon(1e-5));
+    // The period in closed form: from the impact at +1 in stick (v⁻ = ω1, v⁺ = −kω1) the slip obeys
+    // φ̈ − εφ̇ + ω0²φ = 1 (Ψ = 1 + εv for ω1η0 < v < ω1), φ = 1/ω0² + e^{aτ}(A cos bτ + B sin bτ),
+    // a = ε/2, b = √(ω0² − a²), until v = ω1 at τ_s (found by bisection); then stick carries the
+    // bush to +1 in (1 − φ(τ_s))/ω1. scipy's DOP853 at rtol 1e-13 gives the same, 3.0001050018769.
+    {
+        const double e = pr.params.eps, w1 = pr.params.omega1, w0s = pr.params.omega0_sq;
+        const double a = 0.5 * e, b = std::sqrt(w0s - a * a), A = 1.0 - 1.0 / w0s, B = (-pr.params.k * w1 - a * A) / b;
+        const auto phi = [&](double t) { return 1.0 / w0s + std::exp(a * t) * (A * std::cos(b * t) + B * std::sin(b * t)); };
+        const auto vel = [&](double t) {
+            return std::exp(a * t) * ((a * A + b * B) * std::cos(b * t) + (a * B - b * A) * std::sin(b * t));
+        };
+        double lo = 0.0, hi = 0.0;
+        while (vel(hi) < w1) lo = hi, hi += 0.01;  // the first crossing of v = ω1
+        for (int i = 0; i < 200; ++i) (vel(0.5 * (lo + hi)) < w1 ? lo : hi) = 0.5 * (lo + hi);
+        const double period = hi + (1.0 - phi(hi)) / w1;
+        CHECK(period == Approx(3.0001050018769).epsilon(1e-12));
+        CHECK(r.scalars.period == Approx(period).epsilon(1e-9));
+    }
     pr.params.omega0_sq = 0.0;
     pr.params.omega1 = 2.5;
     pr.params.k = 1.0;  // fast shaft: the rebound reaches −1, then stick carries it back to +1

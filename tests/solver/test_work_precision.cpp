@@ -79,9 +79,17 @@ TEST_CASE("work-precision: a tiny sweep writes the CSV columns and the error fal
         CHECK(loose.ok);
         CHECK(tight.ok);
         CHECK(tight.err.headline() < loose.err.headline() / 5.0);
-        CHECK(tight.wall_median > 0.0);
-        CHECK(tight.cpu_median > 0.0);
-        CHECK(tight.work.steps > 0);
+        // The cost axis: each knob buys its accuracy with deterministic work the rows record —
+        // the modal and PDE rows run with the modes or points asked for, the tolerance and step
+        // rows take more steps when tightened.
+        if (loose.method == "modal-quasistatic" || loose.method == "pde") {
+            CHECK(loose.work.modes == static_cast<int>(loose.value));
+            CHECK(tight.work.modes == static_cast<int>(tight.value));
+        } else {
+            CHECK(tight.work.steps > loose.work.steps);
+        }
+        // The solving thread's CPU time cannot exceed the wall time it ran in (clock units agree).
+        CHECK(tight.cpu_median <= 1.01 * tight.wall_median + 1e-3);
     }
     std::ostringstream csv;
     write_csv(st, csv);
