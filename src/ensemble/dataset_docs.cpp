@@ -129,7 +129,8 @@ constexpr Entry kEntries[] = {
     {"/summary/*/exceed/*/unit", "", "the SI unit of a limit written with a unit (each sample's {q} times its own scale)"},
     {"/summary/*/mean", "=q", "mean of {q} over the ok samples that count (draws of the input distribution)"},
     {"/summary/*/std", "=q", "standard deviation (n - 1) of {q} over the ok samples that count"},
-    {"/summary/*/mean_ci", "=q", "confidence interval of the mean of {q} (Student t at sensitivity.level)"},
+    {"/summary/*/mean_ci", "=q", "confidence interval of the mean of {q} (Student t at sensitivity.level; over the R replicate means with "
+                               "design.replicates = R > 1)"},
     {"/summary/*/n_valid", "1", "ok samples that count and whose {q} is not NaN"},
     {"/summary/*/quantile_levels", "1", "probability levels of the quantiles of {q}"},
     {"/summary/*/quantiles", "=q", "type-7 quantiles of {q} at quantile_levels"},

@@ -36,6 +36,17 @@ std::vector<double> counted_si_values(hid_t f, const std::string& name, const st
     return v;
 }
 
+// The mean's interval from R independent replicates (PostpassOptions::replicates): the Student-t
+// interval over the replicate means (NaN values skipped), R − 1 degrees of freedom. A replicate
+// without a value is left out (with fewer than 2 left, the interval is NaN).
+std::vector<double> replicate_mean_ci(const std::vector<uq::Moments>& replicates, double level) {
+    uq::Moments means;
+    for (const auto& m : replicates)
+        if (m.count > 0) means.add(m.mean);
+    const uq::Interval ci = uq::mean_ci(means, level);
+    return {ci.lo, ci.hi};
+}
+
 }  // namespace
 
 std::vector<std::int8_t> read_int8_column(hid_t f, const std::string& path, std::int64_t n) {
@@ -102,13 +113,20 @@ std::vector<SummaryEntry> postpass(hid_t f, const Layout& L, const std::vector<i
         io::Handle ds = io::open_dataset(f, "samples/" + name);
         // Only the ok rows' values: one column of at most N doubles in memory.
         std::vector<double> v;
+        std::vector<uq::Moments> reps(static_cast<std::size_t>(o.replicates > 1 ? o.replicates : 0));
         std::vector<double> buf(static_cast<std::size_t>(std::min(kRowBlock, std::max<std::int64_t>(N, 1))));
         for (std::int64_t r = 0; r < N; r += kRowBlock) {
             const std::int64_t n = std::min(kRowBlock, N - r);
             io::read_rows(ds, H5T_NATIVE_DOUBLE, r, n, buf.data());
-            for (std::int64_t j = 0; j < n; ++j)
-                if (status[static_cast<std::size_t>(r + j)] == 0) v.push_back(buf[static_cast<std::size_t>(j)]);
+            for (std::int64_t j = 0; j < n; ++j) {
+                if (status[static_cast<std::size_t>(r + j)] != 0) continue;
+                const double x = buf[static_cast<std::size_t>(j)];
+                v.push_back(x);
+                if (!reps.empty() && !std::isnan(x)) reps.at(static_cast<std::size_t>(o.replicate_of(r + j))).add(x);
+            }
         }
+        // Replaces the iid interval of the final phase (run.cpp finish_file), written before these.
+        if (!reps.empty()) out.push_back(SummaryEntry::doubles(base + "mean_ci", replicate_mean_ci(reps, o.level)));
         const std::vector<double> sorted = uq::sorted_without_nan(v);
         // Quantiles and histograms exist only with data (an empty column has none: left out, and
         // n_valid = 0 says why).

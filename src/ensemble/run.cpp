@@ -579,8 +579,11 @@ void finish_file(const std::string& path, const std::string& out, const Layout& 
         const std::string base = "summary/" + L.scalars[c] + "/";
         scalar(base + "mean", m.count > 0 ? m.mean : NAN);
         scalar(base + "std", m.stddev());
-        const uq::Interval ci = uq::mean_ci(m, level);
-        vec(base + "mean_ci", {ci.lo, ci.hi});
+        // With independent replicates the post-pass writes mean_ci from them (postpass.hpp).
+        if (scene.design.replicates <= 1) {
+            const uq::Interval ci = uq::mean_ci(m, level);
+            vec(base + "mean_ci", {ci.lo, ci.hi});
+        }
         iscalar(base + "n_valid", static_cast<std::int64_t>(m.count));
     }
     if (!test_model) {
@@ -1076,6 +1079,8 @@ RunReport run_ensemble(MPI_Comm comm, const RunOptions& o) {
     po.level = scene.sensitivity.level;
     po.block_bytes = pre.memory.postpass_block_bytes;
     if (!sampler.all_rows_count()) po.counts = [&sampler](std::int64_t i) { return sampler.counts_for_summary(i); };
+    po.replicates = sampler.design().replicates();
+    po.replicate_of = [&sampler](std::int64_t i) { return sampler.design().replicate_of(i); };
     std::vector<int> my_scalars, my_series;
     for (int c = 0; c < nS; ++c)
         if (c % size == rank) my_scalars.push_back(c);

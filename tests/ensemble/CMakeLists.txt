@@ -153,3 +153,10 @@ foreach(mode sizes refuse allow-large reads memory)
                    ${CMAKE_CURRENT_BINARY_DIR}/preflight_${mode} ${mode})
   set_tests_properties("preflight: ${_pf_${mode}}" PROPERTIES ENVIRONMENT "${TRIBOMC_TEST_ENV}" TIMEOUT 300 LABELS mpi)
 endforeach()
+# /summary/<scalar>/mean_ci from the replicates of a randomised design (issue 17, defect 6),
+# recomputed with numpy/scipy from /samples grouped by replicate.
+add_test(NAME "ensemble: mean_ci of a design with replicates is the t-interval over the replicate means (numpy)"
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_replicate_ci.py $<TARGET_FILE:tribomc>
+                 ${CMAKE_CURRENT_BINARY_DIR}/replicate_ci)
+set_tests_properties("ensemble: mean_ci of a design with replicates is the t-interval over the replicate means (numpy)"
+                     PROPERTIES ENVIRONMENT "${TRIBOMC_TEST_ENV}" TIMEOUT 120)

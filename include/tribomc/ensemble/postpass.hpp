@@ -57,6 +57,12 @@ struct PostpassOptions {
     std::int64_t block_bytes = 32 << 20;                 // largest series block read at once
     /// Rows that count for /summary (empty: all); ok rows only in any case.
     std::function<bool(std::int64_t)> counts;
+    /// Independent replicates of a randomised design (design.replicates = R > 1: lhs, sobol,
+    /// saltelli) and the replicate of each row. The rows of one scrambled design are not iid, so
+    /// /summary/<scalar>/mean_ci is then the Student-t interval over the R replicate means, with
+    /// R − 1 degrees of freedom (DESIGN.md: intervals for randomised QMC from the replicates).
+    int replicates = 1;
+    std::function<int(std::int64_t)> replicate_of;
     /// Also compute /sensitivity, /regime, /bifurcation (sensitivity_pass.hpp) when the file has a
     /// `scene` attribute.
     bool analysis = true;
