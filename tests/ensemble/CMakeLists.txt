@@ -161,3 +161,11 @@ add_test(NAME "summary answers first: intervals in [0, 1], too few to rank, one 
                  ${CMAKE_CURRENT_BINARY_DIR}/summary_layout)
 set_tests_properties("summary answers first: intervals in [0, 1], too few to rank, one sensitivity table = /sensitivity, out-of-range indices and Spearman/PRCC disagreements, against numpy"
                      PROPERTIES ENVIRONMENT "${TRIBOMC_TEST_ENV}" TIMEOUT 300)
+
+# /summary/<scalar>/mean_ci from the replicates of a randomised design (issue 17, defect 6),
+# recomputed with numpy/scipy from /samples grouped by replicate.
+add_test(NAME "ensemble: mean_ci of a design with replicates is the t-interval over the replicate means (numpy)"
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_replicate_ci.py $<TARGET_FILE:tribomc>
+                 ${CMAKE_CURRENT_BINARY_DIR}/replicate_ci)
+set_tests_properties("ensemble: mean_ci of a design with replicates is the t-interval over the replicate means (numpy)"
+                     PROPERTIES ENVIRONMENT "${TRIBOMC_TEST_ENV}" TIMEOUT 120)
