@@ -35,7 +35,10 @@ P(runaway) said as P(seizure) with the time to seizure in s (issue 15, docs/runa
 Debian's python3 with h5py, numpy and matplotlib (Agg backend: no display needed).
 """
 import argparse
+import base64
+import html
 import os
+import re
 import sys
 
 import h5py
@@ -64,16 +67,46 @@ UNITS = {
     "v_impact_max": ("Delta_phi/t_star", "rad/s"), "v": ("Delta_phi/t_star", "rad/s"),
     "phi": ("Delta_phi", "rad"), "impact_energy": ("E_star", "J/m"),
 }
-# SI units of the [physical] keys (model::physical_keys()): the input axes of a physical file.
-INPUT_UNITS = {"R1": "m", "R2": "m", "B2": "kg*m", "k2": "N/m^2", "Omega": "rad/s", "Delta_phi": "rad", "F0": "1",
-               "kappa": "s/m", "V_min": "m/s", "E1": "Pa", "nu1": "1", "U0": "m", "alpha1": "1/K", "lambda1": "W/(m*K)",
-               "a1": "m^2/s", "alpha_T": "W/(m^2*K)", "eta": "1", "K_w": "1/Pa", "phi2_0": "rad", "omega2_0": "rad/s"}
+RARE = 10  # fewer samples than this in a class or an exceedance: too few to rank (issue 18)
 
 
-def input_label(name):
-    """An input's axis label: physical keys (stored in SI) with their unit, model names as they are."""
-    u = INPUT_UNITS.get(name)
-    return f"{name} [{u}]" if u and u != "1" else name
+def input_units(f):
+    """Unit of each input column, from /inputs/values's `units` (an array of d strings; docs/result-file.md)."""
+    u = f["inputs/values"].attrs.get("units") if "inputs/values" in f else None
+    names = strings(f["inputs/names"]) if "inputs/names" in f else []
+    if u is None or np.ndim(u) == 0:
+        return {n: "1" for n in names}
+    return {n: _text(x) for n, x in zip(names, u)}
+
+
+def with_unit(name, unit):
+    """An axis label: the quantity and its unit, "dimensionless" for unit 1, nothing for no unit."""
+    if unit in ("", None):
+        return name
+    return f"{name} (dimensionless)" if unit == "1" else f"{name} [{unit}]"
+
+
+def input_label(f, name):
+    return with_unit(name, input_units(f).get(name, ""))
+
+
+def result_unit(f, name, ph):
+    """Unit of result `name` as shown: the SI unit of its scale for a physical file (the root
+    attribute <scale>_unit, e.g. P_star_unit = Pa), else the dataset's own `units` attribute."""
+    if ph is not None and name in UNITS:
+        return ph.unit(name)
+    for path in (f"samples/{name}", f"series/{name}"):
+        if path in f and "units" in f[path].attrs:
+            return _text(f[path].attrs["units"])
+    return "1"
+
+
+def description(f, name):
+    """The file's own words for result `name` (the `description` attribute of /samples or /series)."""
+    for path in (f"samples/{name}", f"series/{name}"):
+        if path in f and "description" in f[path].attrs:
+            return _text(f[path].attrs["description"])
+    return ""
 
 
 SCALE_NAMES = ["t_star", "P_star", "T_star", "U0", "V_star", "t_T", "V0", "f0", "Delta_phi", "E_star"]
@@ -100,10 +133,18 @@ class Physical:
             return 1.0 / src["t_star"]
         return src[key]
 
+    def unit(self, name):
+        """SI unit of result `name`: its scale's root attribute <scale>_unit (the table's as fallback)."""
+        key, unit = UNITS[name]
+        if key == "Delta_phi/t_star" and "Delta_phi" in self.units and "t_star" in self.units:
+            return f"{self.units['Delta_phi']}/{self.units['t_star']}"
+        if key == "1/t_star" and "t_star" in self.units:
+            return f"1/{self.units['t_star']}"
+        return self.units.get(key, unit)
+
     def factor(self, name, nominal=False):
         """Scale of result `name`: per sample (an N array) unless nominal or the file has none."""
-        key, unit = UNITS[name]
-        return self._scale(key, nominal or not self.per_sample), unit
+        return self._scale(UNITS[name][0], nominal or not self.per_sample), self.unit(name)
 
 
 def _text(x):
@@ -132,10 +173,12 @@ def strings(ds):
     return [x.decode() if isinstance(x, bytes) else str(x) for x in ds[()]]
 
 
-def save(fig, out, name, made, caption):
+def save(fig, out, name, made, caption, extra=""):
     path = os.path.join(out, name)
-    # The axis labels in the PNG's text chunk: what a test (or a reader's script) can check.
+    # The axis labels (and the numbers printed on the figure, `extra`) in the PNG's text chunk:
+    # what a test, or a reader's script, can check against the file.
     labels = "; ".join(f"xlabel={ax.get_xlabel()} ylabel={ax.get_ylabel()}" for ax in fig.axes if ax.get_label() != "<colorbar>")
+    labels += f"; values: {extra}" if extra else ""
     fig.savefig(path, dpi=DPI, bbox_inches="tight", metadata={"Description": labels})
     plt.close(fig)
     made.append((name, caption))
@@ -152,7 +195,7 @@ def histograms(f, out, made, ph=None):
             continue
         e, c = f[f"{base}/histogram_edges"][()], f[f"{base}/histogram_counts"][()]
         mean = float(f[f"{base}/mean"][()]) if f"{base}/mean" in f else None
-        label, how = s, ""
+        label, how = with_unit(s, result_unit(f, s, None)), ""
         if ph is not None and f"samples/{s}" in f:
             # Each valid sample converted with its own scale, binned like /summary (same bin count).
             fac, unit = ph.factor(s)
@@ -161,7 +204,7 @@ def histograms(f, out, made, ph=None):
             if v.size:
                 c, e = np.histogram(v, bins=len(c), range=(v.min(), v.max()) if v.max() > v.min() else None)
                 mean = float(v.mean())
-            label = f"{s} [{unit}]"
+            label = with_unit(s, unit)
             how = (" Physical units: each sample converted with its own scale (/physical/scales)." if ph.per_sample
                    else " Physical units: converted with the nominal scale (the file has no per-sample scales).")
         fig, ax = plt.subplots(figsize=(5, 3.2))
@@ -171,8 +214,10 @@ def histograms(f, out, made, ph=None):
             ax.legend()
         ax.set_xlabel(label)
         ax.set_ylabel("samples")
-        ax.set_title(f"{s}: {int(f[base + '/n_valid'][()])} valid samples")
-        save(fig, out, f"hist_{s}.png", made, f"Histogram of {label} over the valid samples of the design.{how}")
+        ax.set_title(f"{s}: {int(f[base + '/n_valid'][()])} valid samples", fontsize=10)
+        what = description(f, s)
+        save(fig, out, f"hist_{s}.png", made,
+             f"Histogram of {label}" + (f", the {what}," if what else "") + f" over the valid samples of the design.{how}")
 
 
 # The classes that have a settledness (docs/classes.md §3): the pattern classes with a symbol period.
@@ -193,37 +238,52 @@ def class_colour(name):
     return CLASS_COLOURS.get(name, "#17becf")
 
 
+def count_note(k, n):
+    """"3 of 2000 samples", with the flag of a count too small to rank (under RARE)."""
+    return f"{int(k)} of {int(n)} samples" + (" — too few to rank" if k < RARE else "")
+
+
 def classes(f, out, made):
+    """Horizontal bars on a log axis, so that a 0.0015 bar shows as plainly as a 0.9 one; each bar
+    labelled with its probability, Wilson interval, count and settled share (docs/classes.md §3)."""
     if "summary/orbit/probability" not in f:
         return
     names = strings(f["summary/orbit/classes"])
-    p = f["summary/orbit/probability"][()]
-    ci = f["summary/orbit/probability_ci"][()]
+    p, ci = f["summary/orbit/probability"][()], f["summary/orbit/probability_ci"][()]
     cnt = f["summary/orbit/counts"][()]
     total = max(int(cnt.sum()), 1)
     settled = f["summary/orbit/settled_counts"][()] if "summary/orbit/settled_counts" in f else None
     keep = [k for k in range(len(names)) if cnt[k] > 0] or list(range(len(names)))
-    fig, ax = plt.subplots(figsize=(6.5, 3.4))
-    x = np.arange(len(keep))
-    if settled is None:  # a file written before the motion types: one bar per class
-        ax.bar(x, p[keep], color="tab:blue", alpha=0.7)
-        how = ""
-    else:
-        ps = np.array([settled[k] / total for k in keep])
-        per = np.array([names[k] in PERIODIC for k in keep])
-        ax.bar(x[per], ps[per], color="tab:blue", label="settled")
-        ax.bar(x[per], (p[keep] - ps)[per], bottom=ps[per], color="tab:blue", alpha=0.35, label="not settled")
-        ax.bar(x[~per], p[keep][~per], color="tab:gray", alpha=0.6, label="no period (sparse, irregular, end states)")
-        ax.legend(fontsize=7, loc="upper right")
-        how = (" Each bar of a periodic motion type is split into the samples whose event times and values repeat to"
-               " classify.rtol over the window (settled, dark) and those whose motion still changes (light).")
-    ax.errorbar(x, p[keep], yerr=[p[keep] - ci[keep, 0], ci[keep, 1] - p[keep]], fmt="none", ecolor="k", capsize=4)
-    ax.set_xticks(x, [names[k] for k in keep], rotation=30, ha="right")
-    ax.set_ylabel("probability")
-    ax.set_ylim(0, 1)
-    ax.set_title(f"motion types ({int(cnt.sum())} samples; 95 % Wilson intervals)", fontsize=10)
+    keep.sort(key=lambda k: -p[k])
+    y = np.arange(len(keep))[::-1]
+    lowest = min([ci[k, 0] for k in keep if ci[k, 0] > 0] + [p[k] for k in keep if p[k] > 0] + [0.5 / total])
+    left = 10 ** np.floor(np.log10(lowest) - 0.3)
+    fig, ax = plt.subplots(figsize=(8, 0.45 * len(keep) + 1.2))
+    ax.barh(y, [p[k] - left if p[k] > left else 0 for k in keep], left=left,
+            color=[class_colour(names[k]) for k in keep], edgecolor="k", lw=0.5)
+    ax.errorbar([max(p[k], left) for k in keep], y, xerr=[[max(p[k], left) - max(ci[k, 0], left) for k in keep],
+                [ci[k, 1] - max(p[k], left) for k in keep]], fmt="none", ecolor="k", capsize=3, lw=0.8)
+    labels = []
+    for yy, k in zip(y, keep):
+        st = ""
+        if settled is not None and names[k] in PERIODIC:
+            st = f", {int(settled[k])} settled"
+        text = f"{fmt(p[k])} [{fmt(ci[k, 0])}, {fmt(ci[k, 1])}]: {count_note(cnt[k], total)}{st}"
+        labels.append(f"{names[k]}={text}")
+        ax.text(ci[k, 1] * 1.15, yy, text, va="center", fontsize=7, color="firebrick" if cnt[k] < RARE else "k")
+    ax.set_xscale("log")
+    ax.set_xlim(left, 30)  # room right of 1 for the labels
+    ax.axvline(1, color="k", lw=0.5)
+    ax.set_yticks(y, [names[k] for k in keep])
+    ax.set_xlabel("probability (log scale; bars start at %s)" % fmt(left))
+    ax.set_ylabel("motion type")
+    ax.set_title(f"motion types ({total} samples; 95 % Wilson intervals)", fontsize=10)
+    how = ("" if settled is None else " Each label says how many of the class's samples settled (event times and"
+           " values repeating to classify.rtol over the window; periodic classes only).")
     save(fig, out, "classes.png", made,
-         "Probability of each motion type that occurs in the classification window, with 95 % Wilson intervals." + how)
+         "Probability of each motion type in the classification window, with its 95 % Wilson interval, on a log"
+         f" axis so that rare classes show; a class with fewer than {RARE} samples is too few to rank (red label)." + how,
+         extra="; ".join(labels))
 
 
 def steps(edges, y):
@@ -238,7 +298,7 @@ def motion_over_time(f, out, made, ph=None):
     names = strings(f["summary/orbit/classes"])
     e, p, ci = g["window_edges"][()], g["probability"][()], g["probability_ci"][()]
     keep = [k for k in range(len(names)) if p[:, k].max() > 0]
-    scale, unit = (ph.nominal["t_star"], "t [s]") if ph is not None else (1.0, "τ")
+    scale, unit = (ph.nominal["t_star"], "t [s]") if ph is not None else (1.0, "τ (dimensionless time t/t*)")
     x = e * scale
     fig, (a1, a2) = plt.subplots(2, 1, figsize=(7, 5.4), sharex=True, gridspec_kw={"height_ratios": [3, 2]})
     xs = steps(x, p[:, 0])[0]
@@ -321,13 +381,14 @@ def survival(f, out, made, ph=None):
             ax.plot(x, band[:, 1], color=c, lw=0.8, ls="--")
         lowest = min(lowest, float(np.nanmin(band[:, 0] if band is not None else ci[:, 0])))
     ax.set_ylim(max(0.0, lowest - 0.05 * (1 - lowest) - 0.01), 1.005)
-    ax.set_xlabel("τ" if ph is None else "t [s]")
+    ax.set_xlabel("τ (dimensionless time t/t*)" if ph is None else "t [s]")
     ax.set_ylabel("P(not reached by τ)" if ph is None else "P(not reached by t)")
-    ax.legend(fontsize=8, loc="lower left")
+    if ax.get_legend_handles_labels()[0]:
+        ax.legend(fontsize=8, loc="lower left")
     n = max((int(g[ev]["n"][()]) for ev in g if "n" in g[ev]), default=0)
     ax.set_title(f"survival of the first-passage times ({n} samples with status ok)", fontsize=10)
     if never:
-        ax.text(0.99, 0.02, "P = 1 throughout (no sample reached it): " + ", ".join(never), transform=ax.transAxes,
+        ax.text(0.99, 0.02, "P = 1 throughout (no sample reached it):\n" + ", ".join(never), transform=ax.transAxes,
                 ha="right", va="bottom", fontsize=7)
     how = ("" if ph is None else
            " Physical units: each sample's first-passage time converted with its own t* (the band then pointwise only)."
@@ -362,52 +423,109 @@ def physical_bands(f, ph, names):
     return t, out
 
 
+# The per-sample statistic drawn beside each band: the solver's own maximum (or end value) of
+# the series, located by its dense output and not limited to the output grid (issue 18).
+BAND_EXTREME = {"p": ("p_max", "per-sample max"), "theta": ("theta_max", "per-sample max"),
+                "wear": ("wear_final", "at the end")}
+
+
+def band_extreme(f, n, ph):
+    """(column, mean, {level: quantile}) of the per-sample statistic of series n: from /summary for a
+    dimensionless file (nothing row-sized read), from /samples converted per sample for a physical one."""
+    col = BAND_EXTREME.get(n, (None,))[0]
+    levels = (0.05, 0.25, 0.75, 0.95)
+    if col is None:
+        return None
+    if ph is None:
+        g = f.get(f"summary/{col}")
+        if g is None or "quantiles" not in g:
+            return None
+        lv = list(np.round(g["quantile_levels"][()], 6))
+        if not all(x in lv for x in levels):
+            return None
+        return col, float(g["mean"][()]), {x: g["quantiles"][lv.index(x)] for x in levels}
+    if f"samples/{col}" not in f:
+        return None
+    v = (f[f"samples/{col}"][()] * ph.factor(col)[0])[summary_rows(f)]
+    v = v[np.isfinite(v)]
+    return (col, float(v.mean()), dict(zip(levels, np.quantile(v, levels)))) if v.size else None
+
+
+def draw_extreme(ax, col, mean, q, label):
+    ax.fill_between([0, 1], [q[0.05]] * 2, [q[0.95]] * 2, color="tab:red", alpha=0.2, lw=0)
+    ax.fill_between([0, 1], [q[0.25]] * 2, [q[0.75]] * 2, color="tab:red", alpha=0.35, lw=0)
+    ax.plot([0, 1], [mean] * 2, color="k", lw=1.5)
+    ax.set_xticks([0.5], [f"{col}\n{label}"], fontsize=7)
+    ax.set_xlim(0, 1)
+    ax.tick_params(axis="y", labelleft=False)
+
+
+def band_data(f, n, ph, conv):
+    """(x, mean, levels, quantiles, ylabel, title) of the band of series n."""
+    lab = dict(BAND_SERIES)[n]
+    if conv is not None:  # per-sample conversion
+        mean, qd = conv[1][n]
+        return conv[0], mean, list(qd), [qd[k] for k in qd], with_unit(n, ph.unit(n)), BAND_PHYSICAL[n]
+    g = f[f"summary/series/{n}"]
+    lv, q, mean = list(np.round(g["quantile_levels"][()], 6)), g["quantiles"][()], g["mean"][()]
+    x, ylabel = f["series/tau"][()], with_unit(n, result_unit(f, n, None))
+    if ph is not None:  # nominal scales: a positive constant commutes with mean and quantiles
+        fac, unit = ph.factor(n, nominal=True)
+        q, mean, x = q * fac, mean * fac, x * ph.nominal["t_star"]
+        ylabel, lab = with_unit(n, unit), BAND_PHYSICAL[n]
+    return x, mean, lv, q, ylabel, lab
+
+
 def bands(f, out, made, ph=None):
-    have = [(n, lab) for n, lab in BAND_SERIES if f"summary/series/{n}/mean" in f]
+    have = [n for n, _ in BAND_SERIES if f"summary/series/{n}/mean" in f]
     if not have or "series/tau" not in f:
         return
     tau = f["series/tau"][()]
-    conv = physical_bands(f, ph, [n for n, _ in have]) if ph is not None else None
-    fig, axes = plt.subplots(len(have), 1, figsize=(6, 2.2 * len(have)), sharex=True, squeeze=False)
-    for ax, (n, lab) in zip(axes[:, 0], have):
-        if conv is not None:  # per-sample conversion
-            x = conv[0]
-            mean, qd = conv[1][n]
-            lv, q = list(qd), [qd[k] for k in qd]
-            ylabel = f"{n} [{UNITS[n][1]}]"
-            lab = BAND_PHYSICAL[n]
-        else:
-            g = f[f"summary/series/{n}"]
-            lv = list(np.round(g["quantile_levels"][()], 6))
-            q = g["quantiles"][()]
-            mean = g["mean"][()]
-            x, ylabel = tau, n
-            if ph is not None:  # nominal scales: a positive constant commutes with mean and quantiles
-                fac, unit = ph.factor(n, nominal=True)
-                q, mean, x = q * fac, mean * fac, tau * ph.nominal["t_star"]
-                ylabel, lab = f"{n} [{unit}]", BAND_PHYSICAL[n]
+    conv = physical_bands(f, ph, have) if ph is not None else None
+    fig, axes = plt.subplots(len(have), 2, figsize=(7, 2.3 * len(have)), squeeze=False, sharey="row",
+                             gridspec_kw={"width_ratios": [7, 1], "wspace": 0.05, "hspace": 0.5})
+    gaps = []
+    for (ax, side), n in zip(axes, have):
+        x, mean, lv, q, ylabel, lab = band_data(f, n, ph, conv)
         for lo, hi, a in ((0.05, 0.95, 0.2), (0.25, 0.75, 0.35)):
             if lo in lv and hi in lv:
                 ax.fill_between(x, q[lv.index(lo)], q[lv.index(hi)], alpha=a, color="tab:blue",
                                 label=f"{int(lo * 100)}-{int(hi * 100)} %")
         ax.plot(x, mean, color="k", lw=1, label="mean")
         ax.set_ylabel(ylabel)
+        ax.set_xlim(x[0], x[-1])
         ax.set_title(lab, fontsize=9)
+        ext = band_extreme(f, n, ph)
+        if ext is None:
+            side.set_visible(False)
+        else:
+            draw_extreme(side, *ext, BAND_EXTREME[n][1])
+            if BAND_EXTREME[n][1] == "per-sample max":
+                gaps.append(f"{n}: highest mean on the grid {fmt(np.nanmax(mean))}, mean of {ext[0]} {fmt(ext[1])}")
+    for ax in axes[:-1, 0]:
+        ax.tick_params(labelbottom=False)
     axes[0, 0].legend(fontsize=7, loc="best")
-    axes[-1, 0].set_xlabel("τ" if ph is None else "t [s]")
-    names = ", ".join(n for n, _ in have)
+    axes[-1, 0].set_xlabel("τ (dimensionless time t/t*)" if ph is None else "t [s]")
+    step = (tau[-1] - tau[0]) / max(tau.size - 1, 1)
+    save(fig, out, "bands.png", made, bands_caption(have, tau, step, gaps, ph, conv), extra="; ".join(gaps))
+
+
+def bands_caption(have, tau, step, gaps, ph, conv):
+    text = ("Mean and 25-75 % / 5-95 % bands over time of " + ", ".join(have) + f", sampled on the output grid"
+            f" ({tau.size} times, every {fmt(step)} in τ: outputs.grid). Beside each band, in red, the same"
+            " statistics of the per-sample quantity the solver locates exactly between grid times (the maximum of p"
+            " and θ, the final wear): the mean of the maxima is above the highest mean of the band where samples"
+            " peak at different times or between grid points (" + "; ".join(gaps) + ").")
     if ph is None:
-        how = ""
-    elif conv is not None:
-        how = (" Physical units, per sample: each sample's series times its own scales (/physical/scales) at its own"
-               " times t = τ·t*, linearly interpolated onto a common time grid up to the shortest sample horizon"
-               f" ({fmt(conv[0][-1])} s).")
-    else:
-        why = "the file has no per-sample scales" if not ph.per_sample else "its series are too large to convert per sample"
-        how = (f" Physical units with the NOMINAL scales ({why}): t = τ·t* with t* = {fmt(ph.nominal['t_star'])} s,"
-               f" P* = {fmt(ph.nominal['P_star'])} Pa, T* = {fmt(ph.nominal.get('T_star'))} K, U0 = {fmt(ph.nominal['U0'])} m;"
-               " exact only when no uncertain input enters the scales.")
-    save(fig, out, "bands.png", made, "Mean and 25-75 % / 5-95 % bands over time of " + names + "." + how)
+        return text
+    if conv is not None:
+        return text + (" Physical units, per sample: each sample's series times its own scales (/physical/scales) at"
+                       " its own times t = τ·t*, linearly interpolated onto a common time grid up to the shortest sample"
+                       f" horizon ({fmt(conv[0][-1])} s).")
+    why = "the file has no per-sample scales" if not ph.per_sample else "its series are too large to convert per sample"
+    return text + (f" Physical units with the NOMINAL scales ({why}): t = τ·t* with t* = {fmt(ph.nominal['t_star'])} s,"
+                   f" P* = {fmt(ph.nominal['P_star'])} Pa, T* = {fmt(ph.nominal.get('T_star'))} K, U0 = {fmt(ph.nominal['U0'])} m;"
+                   " exact only when no uncertain input enters the scales.")
 
 
 def bar_with_ci(ax, x, v, ci, width, label, color):
@@ -416,7 +534,142 @@ def bar_with_ci(ax, x, v, ci, width, label, color):
         ax.errorbar(x, v, yerr=[v - ci[:, 0], ci[:, 1] - v], fmt="none", ecolor="k", capsize=3)
 
 
+# Outputs that are solver work, not physics: in the heatmap only under --detail (issue 18).
+WORK_OUTPUTS = ("cost",)
+METHOD_LABEL = {"ST": "total Sobol index ST", "abs_prcc": "|PRCC| (partial rank correlation)",
+                "abs_spearman": "|Spearman| rank correlation", "mu_star": "Morris μ* / largest μ* of the output"}
+
+
+def file_method(groups):
+    """One method for the whole heatmap: ST where the design gives Sobol indices, else |PRCC|, else
+    |Spearman|, else Morris μ* (the first that any output has)."""
+    for method, key in (("ST", "ST"), ("abs_prcc", "prcc"), ("abs_spearman", "spearman"), ("mu_star", "mu_star")):
+        if any(key in g for g in groups):
+            return method
+    return None
+
+
+def sensitivity_score(g, method):
+    """(scores, CI half-widths or None) of one /sensitivity/<output> group by `method`; None when
+    the output has no such index (e.g. no PRCC where too few samples define the output)."""
+    key = {"ST": "ST", "abs_prcc": "prcc", "abs_spearman": "spearman", "mu_star": "mu_star"}[method]
+    if key not in g:
+        return None, None
+    v = g[key][()]
+    half = (g[key + "_ci"][()][:, 1] - g[key + "_ci"][()][:, 0]) / 2 if key + "_ci" in g else None
+    if method == "mu_star":
+        top = np.nanmax(v) if np.any(np.isfinite(v)) and np.nanmax(v) > 0 else 1.0
+        return v / top, None
+    return (np.abs(v) if method != "ST" else v), half
+
+
+def output_count(f, o, g):
+    """Samples behind output o: its class count for orbit:<class>, else the rows its indices used."""
+    if o.startswith("orbit:") and "summary/orbit/counts" in f:
+        names = strings(f["summary/orbit/classes"])
+        c = o.split(":", 1)[1]
+        return int(f["summary/orbit/counts"][()][names.index(c)]) if c in names else None
+    for key in ("sobol_n_used", "correlation_n"):
+        if key in g:
+            return int(np.ravel(g[key][()])[0])
+    return None
+
+
+def sensitivity_matrix(f, detail):
+    """The heatmap: (method, [(output, scores, half-widths, note)], input names). An output without
+    the method's index gets NaN scores; one whose index is NaN throughout (never defined, e.g.
+    tau_runaway without a runaway) is left out."""
+    groups = {o: f["sensitivity"][o] for o in sorted(f["sensitivity"]) if "names" in f["sensitivity"][o]
+              and (detail or o not in WORK_OUTPUTS)}
+    method = file_method(groups.values())
+    if method is None:
+        return None, [], []
+    inputs = strings(next(iter(groups.values()))["names"])
+    rows, n = [], int(summary_rows(f).sum())
+    for o, g in groups.items():
+        score, half = sensitivity_score(g, method)
+        k = output_count(f, o, g)
+        if k == 0 or (score is None and (k is None or k >= RARE)):
+            continue
+        if score is not None and not np.any(np.isfinite(score)):
+            continue
+        note = f"{k} of {n} samples: too few to rank" if k is not None and k < RARE else ""
+        rows.append((o, np.full(len(inputs), np.nan) if score is None else score, half, note))
+    return method, rows, inputs
+
+
+def sensitivity_heatmap(f, out, made, detail):
+    if "sensitivity" not in f:
+        return
+    method, rows, inputs = sensitivity_matrix(f, detail)
+    if not rows:
+        return
+    z = np.ma.masked_invalid(np.array([np.clip(r[1], 0, 1) if not r[3] else np.full(len(inputs), np.nan)
+                                       for r in rows], dtype=float))
+    cmap = matplotlib.colormaps["Blues"].copy()
+    cmap.set_bad("#eeeeee")  # too few samples, or no index: no colour to compare
+    fig, ax = plt.subplots(figsize=(1.3 * len(inputs) + 4.5, 0.32 * len(rows) + 1.6))
+    im = ax.imshow(z, cmap=cmap, vmin=0, vmax=1, aspect="auto")
+    cells = []
+    for i, (o, score, half, note) in enumerate(rows):
+        for j, v in enumerate(score):
+            off = np.isfinite(v) and (v < 0 or v > 1)  # an index outside [0, 1]: sampling error
+            text = "-" if not np.isfinite(v) else f"{v:.2f}" + ("!" if off else "")
+            ax.text(j, i, text, ha="center", va="center", fontsize=8,
+                    color="grey" if note else ("white" if np.isfinite(v) and v > 0.6 else "black"))
+            cells.append(f"{o}/{inputs[j]}={'nan' if not np.isfinite(v) else repr(float(v))}")
+    ax.set_xticks(range(len(inputs)), [input_label(f, n) for n in inputs], rotation=20, ha="right")
+    ax.set_yticks(range(len(rows)), [r[0] + (f"  ({r[3]})" if r[3] else "") for r in rows], fontsize=8)
+    for t, r in zip(ax.get_yticklabels(), rows):
+        t.set_color("firebrick" if r[3] else "black")
+    ax.set_xlabel("uncertain input")
+    ax.set_ylabel("output")
+    ax.set_title(f"sensitivity of each output to each input: {METHOD_LABEL[method]}", fontsize=9)
+    fig.colorbar(im, ax=ax, fraction=0.04, pad=0.02, label=METHOD_LABEL[method])
+    save(fig, out, "sensitivity.png", made, heatmap_caption(method, detail), extra="; ".join(cells))
+
+
+def heatmap_caption(method, detail):
+    what = {"ST": "the total Sobol index ST (the share of the output's variance that involves the input, its"
+                  " interactions included)",
+            "abs_prcc": "|PRCC|, the partial rank correlation with the other inputs' ranks removed (a design without"
+                        " Sobol indices)",
+            "abs_spearman": "|Spearman|, the rank correlation", "mu_star": "Morris μ* scaled by the output's largest μ*"}
+    return ("Sensitivity of each output (row) to each input (column), the number in each cell: "
+            + what[method] + " (docs/sensitivity.md). A value marked ! lies outside [0, 1]:"
+            " sampling error of the estimator (its CI half-width is in the table above). Rows in red rest on"
+            f" fewer than {RARE} samples: too few to rank." + ("" if detail else " The solver's work (cost) is left"
+            " out; --detail adds it and the per-output bar charts."))
+
+
+def sensitivity_table(f, detail):
+    """The heatmap's numbers as a table (with the CI half-width), so they can be read and copied."""
+    if "sensitivity" not in f:
+        return []
+    method, rows, inputs = sensitivity_matrix(f, detail)
+    if not rows:
+        return []
+    md = [f"### Sensitivity of each output to each input: {METHOD_LABEL[method]} (the heatmap's numbers, ± the CI"
+          " half-width)\n", "| output | " + " | ".join(inputs) + " | note |", "|---|" + "---|" * len(inputs) + "---|"]
+    for o, score, half, note in rows:
+        cells = [fmt(v) + (f" ± {fmt(h)}" if half is not None and np.isfinite(h) else "") +
+                 (" (outside [0, 1]: sampling error)" if np.isfinite(v) and (v < 0 or v > 1) else "")
+                 for v, h in zip(score, half if half is not None else [np.nan] * len(score))]
+        md.append(f"| {o} | " + " | ".join(cells) + f" | {note} |")
+    return md + [""]
+
+
+def value_labels(ax, x, v, ci=None):
+    """Each bar's value printed above its CI's upper end (below the lower end for a negative bar)."""
+    for i, (xx, vv) in enumerate(zip(x, v)):
+        if np.isfinite(vv):
+            top = vv if ci is None else (max(vv, ci[i, 1]) if vv >= 0 else min(vv, ci[i, 0]))
+            ax.annotate(f"{vv:.2f}", (xx, top), xytext=(0, 2 if vv >= 0 else -8), textcoords="offset points",
+                        ha="center", fontsize=6)
+
+
 def sensitivity(f, out, made):
+    """The per-output bar charts (--detail only): S1 and ST, Spearman and PRCC, or Morris."""
     if "sensitivity" not in f:
         return
     for o in sorted(f["sensitivity"]):
@@ -424,37 +677,46 @@ def sensitivity(f, out, made):
         names = strings(g["names"])
         x = np.arange(len(names))
         safe = o.replace(":", "_")
+        labels = [input_label(f, n) for n in names]
         if "S1" in g and "ST" in g:
             fig, ax = plt.subplots(figsize=(max(4, 0.8 * len(names) + 2), 3.2))
             bar_with_ci(ax, x - 0.2, g["S1"][()], g["S1_ci"][()] if "S1_ci" in g else None, 0.4, "S1", "tab:blue")
             bar_with_ci(ax, x + 0.2, g["ST"][()], g["ST_ci"][()] if "ST_ci" in g else None, 0.4, "ST", "tab:orange")
+            value_labels(ax, x - 0.2, g["S1"][()], g["S1_ci"][()] if "S1_ci" in g else None)
+            value_labels(ax, x + 0.2, g["ST"][()], g["ST_ci"][()] if "ST_ci" in g else None)
             ax.axhline(0, color="k", lw=0.5)
-            ax.set_xticks(x, names)
-            ax.set_ylabel("Sobol index")
-            ax.legend()
+            ax.set_xticks(x, labels, rotation=20, ha="right")
+            ax.set_xlabel("uncertain input")
+            ax.set_ylabel("Sobol index (share of variance)")
+            ax.set_ylim(-0.25, 1.25)  # an index's range; a wider CI runs off the axis (its ends: the table)
+            ax.legend(fontsize=8)
             ax.set_title(f"Sobol indices of {o}")
-            save(fig, out, f"sobol_{safe}.png", made, f"First-order (S1) and total (ST) Sobol indices of {o} with their CIs.")
+            save(fig, out, f"sobol_{safe}.png", made, f"First-order (S1) and total (ST) Sobol indices of {o} with their"
+                 " CIs (the axis shows [-0.25, 1.25]; a longer interval runs off it).")
         elif "mu_star" in g:
             fig, ax = plt.subplots(figsize=(4.5, 3.2))
             ax.scatter(g["mu_star"][()], g["sigma"][()] if "sigma" in g else np.zeros(len(names)))
             for i, nm in enumerate(names):
                 ax.annotate(nm, (g["mu_star"][i], g["sigma"][i] if "sigma" in g else 0))
-            ax.set_xlabel("μ*")
-            ax.set_ylabel("σ")
+            ax.set_xlabel(f"μ* of {o} (mean |elementary effect|)")
+            ax.set_ylabel("σ (spread of the elementary effects)")
             ax.set_title(f"Morris screening of {o}")
             save(fig, out, f"morris_{safe}.png", made, f"Morris μ* (importance) against σ (interaction/non-linearity) for {o}.")
         elif "prcc" in g or "spearman" in g:
             fig, ax = plt.subplots(figsize=(max(4, 0.8 * len(names) + 2), 3.2))
-            if "spearman" in g:
-                bar_with_ci(ax, x - 0.2, g["spearman"][()], g["spearman_ci"][()] if "spearman_ci" in g else None, 0.4,
-                            "Spearman", "tab:green")
-            if "prcc" in g:
-                bar_with_ci(ax, x + 0.2, g["prcc"][()], g["prcc_ci"][()] if "prcc_ci" in g else None, 0.4, "PRCC", "tab:purple")
+            for key, dx, lab, col in (("spearman", -0.2, "Spearman", "tab:green"), ("prcc", 0.2, "PRCC", "tab:purple")):
+                if key in g:
+                    bar_with_ci(ax, x + dx, g[key][()], g[key + "_ci"][()] if key + "_ci" in g else None, 0.4, lab, col)
+                    value_labels(ax, x + dx, g[key][()], g[key + "_ci"][()] if key + "_ci" in g else None)
             ax.axhline(0, color="k", lw=0.5)
-            ax.set_xticks(x, names)
-            ax.set_ylim(-1.05, 1.05)
+            ax.set_xticks(x, labels, rotation=20, ha="right")
+            ax.set_xlabel("uncertain input")
+            ax.set_ylabel("rank correlation with the output")
+            ax.set_ylim(-1.1, 1.1)
             ax.legend(fontsize=8)
-            ax.set_title(f"rank correlations of {o}")
+            k = output_count(f, o, g)
+            ax.set_title(f"rank correlations of {o}" + (f" ({count_note(k, summary_rows(f).sum())})" if k is not None
+                                                          and k < RARE else ""), fontsize=9)
             save(fig, out, f"correlations_{safe}.png", made, f"Spearman and partial rank correlation of {o} with each input.")
 
 
@@ -477,8 +739,8 @@ def regime(f, out, made):
     for c in present:
         ax.scatter([], [], color=class_colour(cls[c]), marker="s", label=cls[c])
     ax.legend(fontsize=7, loc="upper left", bbox_to_anchor=(1.01, 1))
-    ax.set_xlabel(input_label(ins[0]))
-    ax.set_ylabel(input_label(ins[1]))
+    ax.set_xlabel(input_label(f, ins[0]))
+    ax.set_ylabel(input_label(f, ins[1]))
     ax.set_title("most likely orbit class (opacity: its probability)", fontsize=9)
     save(fig, out, "regime.png", made, f"Most likely orbit class in each ({ins[0]}, {ins[1]}) bin; opacity shows its probability.")
 
@@ -535,8 +797,8 @@ def bifurcation(f, out, made):
     for c in sorted(set(cs.tolist())):
         m = cs == c
         ax.scatter(xs[m], v[m], s=4, color=class_colour(names.get(c, str(c))), label=names.get(c, str(c)))
-    ax.set_xlabel(input_label(inp))
-    ax.set_ylabel("impact speed |v⁻|")
+    ax.set_xlabel(input_label(f, inp))
+    ax.set_ylabel(with_unit("impact speed |v⁻|", result_unit(f, "v_impact_max", physical(f))))
     ax.legend(fontsize=7, markerscale=3)
     ax.set_title(f"bifurcation diagram ({'settled-motion impacts' if src == 'events' else 'v_impact_max per sample'})",
                  fontsize=9)
@@ -566,19 +828,26 @@ def convergence(f, out, made):
     save(fig, out, "convergence.png", made, f"Half-width of the {outname} CI against N and against wall time, batch by batch.")
 
 
-def motion_tables(f):
-    """The motion-type table (with settled counts), the timeline and the survival at four times."""
-    md = []
+def class_table(f):
+    """The motion-type table: counts (settled, unsettled), probability, Wilson interval, rare flag."""
+    md = ["### Motion types (the classification window at the end of the horizon)\n"]
     names = strings(f["summary/orbit/classes"])
     cnt, p, ci = f["summary/orbit/counts"][()], f["summary/orbit/probability"][()], f["summary/orbit/probability_ci"][()]
     st = f["summary/orbit/settled_counts"][()] if "summary/orbit/settled_counts" in f else None
-    md.append("| orbit class | count |" + (" settled | unsettled |" if st is not None else "") + " probability | 95 % Wilson CI |")
-    md.append("|---|---|" + ("---|---|" if st is not None else "") + "---|---|")
+    md.append("| orbit class | count |" + (" settled | unsettled |" if st is not None else "") + " probability | 95 % Wilson CI | note |")
+    md.append("|---|---|" + ("---|---|" if st is not None else "") + "---|---|---|")
     for k, nm in enumerate(names):
         if cnt[k] > 0:
             sc = "" if st is None else (f" {st[k]} | {cnt[k] - st[k]} |" if nm in PERIODIC else " - | - |")
-            md.append(f"| {nm} | {cnt[k]} |{sc} {fmt(p[k])} | [{fmt(ci[k, 0])}, {fmt(ci[k, 1])}] |")
-    md.append("")
+            rare = f"{cnt[k]} of {int(cnt.sum())} samples: too few to rank" if cnt[k] < RARE else ""
+            md.append(f"| {nm} | {cnt[k]} |{sc} {fmt(p[k])} | [{fmt(ci[k, 0])}, {fmt(ci[k, 1])}] | {rare} |")
+    return md + [""]
+
+
+def timeline_tables(f):
+    """The motion type per timeline window and the survival curves at four times."""
+    md = []
+    names = strings(f["summary/orbit/classes"])
     g = f.get("summary/orbit_timeline")
     if g is not None and "probability" in g:
         e, tp = g["window_edges"][()], g["probability"][()]
@@ -605,12 +874,23 @@ def motion_tables(f):
     return md
 
 
-def tables(f):
-    md = []
+def top_tables(f):
+    """What a reader wants first: the run, P(seizure), the motion types and the exceedances."""
+    md = [run_line(f)]
+    if "summary/orbit/counts" in f:
+        md += seizure_text(f, physical(f)) + class_table(f)
+    return md + exceed_table(f)
+
+
+def run_line(f):
     attrs = f.attrs
-    md.append(f"design `{attrs.get('design', b'').decode() if isinstance(attrs.get('design'), bytes) else attrs.get('design')}`, "
-              f"{int(attrs['n_samples'])} samples, seed {int(attrs['seed'])}, {int(attrs['n_ranks'])} ranks, "
-              f"{float(attrs['wall_seconds']):.3g} s, complete = {int(attrs['complete'])}\n")
+    return (f"design `{_text(attrs.get('design', b''))}`, {int(attrs['n_samples'])} samples, seed {int(attrs['seed'])},"
+            f" {int(attrs['n_ranks'])} ranks, {float(attrs['wall_seconds']):.3g} s, complete = {int(attrs['complete'])}\n")
+
+
+def tables(f, detail=False):
+    """The tables after the figures: scalars, timeline and survival, class-conditional means, sensitivity."""
+    md = ["### Scalar outputs\n"]
     if "run/scalars" in f:
         if physical(f) is not None:
             md.append("In the solver's dimensionless units (the same in SI below):\n")
@@ -651,10 +931,9 @@ def tables(f):
             md.append(f"| {s} | {unit} | {v.size} | {fmt(float(v.mean()))} | {fmt(sd)} | {fmt(q05)} | {fmt(q50)} | {fmt(q95)} |")
         md.append("")
     if "summary/orbit/counts" in f:
-        md += motion_tables(f)
-        md += seizure_text(f, ph)
-    md += exceed_table(f)
+        md += timeline_tables(f)
     md += conditional_table(f, ph)
+    md += sensitivity_table(f, detail)
     if "sensitivity" in f:
         md.append("### Sensitivity rankings (most influential first)\n")
         md.append("| output | ranked by | ranking |")
@@ -696,21 +975,54 @@ def seizure_text(f, ph):
     return [words, ""]
 
 
-def exceed_table(f):
-    """P(scalar > limit) of outputs.exceed (/summary/<scalar>/exceed/<limit>/): a limit with a unit
-    ("12 K") was compared with each sample's value in SI by the run (issue 15)."""
+def exceedances(f):
+    """Each limit of outputs.exceed: (scalar, limit as written, unit or None, k, n, p, ci)
+    from /summary/<scalar>/exceed/<limit>/ (a limit with a unit was compared in SI by the run)."""
     rows = []
     for s in strings(f["run/scalars"]) if "run/scalars" in f else []:
         g = f.get(f"summary/{s}/exceed")
         for lim in (sorted(g) if g is not None else []):
             e = g[lim]
             unit = strings(e["unit"])[0] if "unit" in e else None
-            ci = e["ci"][()]
-            rows.append(f"| P({s} > {lim}) | {'SI' if unit else 'dimensionless'} | {int(e['exceed'][()][0])} | "
-                        f"{int(e['n'][()][0])} | {fmt(float(e['probability'][()]))} | [{fmt(ci[0])}, {fmt(ci[1])}] |")
+            rows.append((s, lim, unit, int(np.ravel(e["exceed"][()])[0]), int(np.ravel(e["n"][()])[0]),
+                         float(e["probability"][()]), e["ci"][()]))
+    return rows
+
+
+def exceed_table(f):
+    """P(scalar > limit) of outputs.exceed with its Wilson interval and the count behind it (issue 15)."""
+    rows = [f"| P({s} > {lim}) | {'SI' if unit else 'dimensionless'} | {k} | {n} | {fmt(p)} | "
+            f"[{fmt(ci[0])}, {fmt(ci[1])}] |{' too few to rank' if k < RARE else ''} |"
+            for s, lim, unit, k, n, p, ci in exceedances(f)]
     if not rows:
         return []
-    return ["| exceedance | limit in | exceed | of n | probability | 95 % Wilson CI |", "|---|---|---|---|---|---|"] + rows + [""]
+    return ["### Exceedance of the limits (outputs.exceed)\n",
+            "| exceedance | limit in | exceed | of n | probability | 95 % Wilson CI | note |", "|---|---|---|---|---|---|---|"] + rows + [""]
+
+
+def exceedance_figure(f, out, made):
+    rows = exceedances(f)
+    if not rows:
+        return
+    fig, ax = plt.subplots(figsize=(7, 0.5 * len(rows) + 1.2))
+    y = np.arange(len(rows))[::-1]
+    labels = []
+    for yy, (s, lim, unit, k, n, p, ci) in zip(y, rows):
+        ax.errorbar([p], [yy], xerr=[[p - ci[0]], [ci[1] - p]], fmt="o", color="tab:red", ecolor="k", capsize=4)
+        text = f"{fmt(p)} [{fmt(ci[0])}, {fmt(ci[1])}]: {k} of {n} samples" + (" — too few to rank" if k < RARE else "")
+        ax.text(min(ci[1] + 0.02, 0.62), yy + 0.22, text, fontsize=7, va="bottom")
+        labels.append(f"P({s} > {lim})={text}")
+    ax.set_yticks(y, [f"P({s} > {lim})" for s, lim, *_ in rows])
+    ax.set_ylim(-0.6, len(rows) - 0.3)
+    ax.set_xlim(0, 1)
+    ax.set_xlabel("probability of exceeding the limit (95 % Wilson interval)")
+    ax.set_ylabel("output and limit")
+    ax.set_title("exceedance of the outputs.exceed limits", fontsize=10)
+    save(fig, out, "exceedance.png", made,
+         "P(output > limit) for each limit of outputs.exceed, with its 95 % Wilson interval (the interval for a"
+         " binomial proportion that stays inside [0, 1] and keeps its coverage near 0 and 1). A limit with a unit"
+         f" (\"12 K\") was compared with each sample's value in SI. Fewer than {RARE} exceeding samples: too few to rank.",
+         extra="; ".join(labels))
 
 
 def conditional_table(f, ph):
@@ -724,7 +1036,7 @@ def conditional_table(f, ph):
     enum = h5py.check_enum_dtype(f["samples/orbit"].dtype) or {}
     code = f["samples/orbit"][()]
     rows = summary_rows(f)
-    md = ["| mean given class | unit | " + " | ".join(classes) + " |", "|---|---|" + "---|" * len(classes)]
+    md = ["### Mean of each scalar given the motion type\n", "| mean given class | unit | " + " | ".join(classes) + " |", "|---|---|" + "---|" * len(classes)]
     for s in strings(f["run/scalars"]):
         if s not in f[f"summary/conditional/{classes[0]}"]:
             continue
@@ -741,29 +1053,86 @@ def conditional_table(f, ph):
     return md + [""]
 
 
+def inline(text):
+    """Markdown's inline marks that index.md uses (`code`, **bold**, ![alt](file)) as HTML; the
+    images embedded as base64 data: URIs, so that index.html needs no other file and no network."""
+    out = html.escape(text, quote=False)
+    out = re.sub(r"\*\*(.+?)\*\*", r"<strong>\1</strong>", out)
+    return re.sub(r"`(.+?)`", r"<code>\1</code>", out)
+
+
+def image_tag(name, folder):
+    with open(os.path.join(folder, name), "rb") as fh:
+        data = base64.b64encode(fh.read()).decode("ascii")
+    return f'<p><img alt="{html.escape(name)}" title="{html.escape(name)}" src="data:image/png;base64,{data}"></p>'
+
+
+def table_html(lines):
+    cells = [[c.strip() for c in ln.strip().strip("|").split("|")] for ln in lines]
+    head, body = cells[0], cells[2:]
+    rows = ["<tr>" + "".join(f"<th>{inline(c)}</th>" for c in head) + "</tr>"]
+    rows += ["<tr>" + "".join(f"<td>{inline(c)}</td>" for c in r) + "</tr>" for r in body]
+    return "<table>\n" + "\n".join(rows) + "\n</table>"
+
+
+def markdown_html(md_text, folder, title):
+    """index.md as one self-contained HTML page: the same headings, paragraphs, tables and figures."""
+    parts, block = [], []
+    for ln in md_text.split("\n") + [""]:
+        if ln.startswith("|"):
+            block.append(ln)
+            continue
+        if block:
+            parts.append(table_html(block))
+            block = []
+        img = re.fullmatch(r"!\[[^\]]*\]\(([^)]+)\)", ln.strip())
+        head = re.match(r"(#+) (.*)", ln)
+        if img:
+            parts.append(image_tag(img.group(1), folder))
+        elif head:
+            parts.append(f"<h{len(head.group(1))}>{inline(head.group(2))}</h{len(head.group(1))}>")
+        elif ln.strip():
+            parts.append(f"<p>{inline(ln)}</p>")
+    style = ("body{font-family:sans-serif;max-width:75em;margin:1em auto;padding:0 1em}table{border-collapse:collapse;"
+             "margin:0.5em 0}td,th{border:1px solid #bbb;padding:2px 6px;font-size:90%}img{max-width:100%}")
+    return (f"<!DOCTYPE html>\n<html><head><meta charset=\"utf-8\"><title>{html.escape(title)}</title>"
+            f"<style>{style}</style></head><body>\n" + "\n".join(parts) + "\n</body></html>\n")
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("file")
     ap.add_argument("--out", required=True)
+    ap.add_argument("--detail", action="store_true",
+                    help="also one bar chart per output (Sobol, rank correlations or Morris) and the solver's cost")
     a = ap.parse_args()
     os.makedirs(a.out, exist_ok=True)
     made = []
     with h5py.File(a.file, "r") as f:
         ph = physical(f)
-        histograms(f, a.out, made, ph)
+        # The answers first (motion types, exceedances, what matters), then the distributions.
         classes(f, a.out, made)
+        exceedance_figure(f, a.out, made)
+        sensitivity_heatmap(f, a.out, made, a.detail)
+        bands(f, a.out, made, ph)
+        histograms(f, a.out, made, ph)
         motion_over_time(f, a.out, made, ph)
         survival(f, a.out, made, ph)
-        bands(f, a.out, made, ph)
-        for step in (sensitivity, regime, bifurcation, convergence):
+        if a.detail:
+            sensitivity(f, a.out, made)
+        for step in (regime, bifurcation, convergence):
             step(f, a.out, made)
-        md = [f"# Report: {os.path.basename(a.file)}\n"] + tables(f)
-    md.append("## Figures\n")
-    for name, cap in made:
-        md.append(f"![{name}]({name})\n\n{cap}\n")
+        title = f"Report: {os.path.basename(a.file)}"
+        md = [f"# {title}\n"] + top_tables(f) + ["## Figures\n"]
+        for name, cap in made:
+            md.append(f"![{name}]({name})\n\n{cap}\n")
+        md += ["## Tables\n"] + tables(f, a.detail)
+    text = "\n".join(md)
     with open(os.path.join(a.out, "index.md"), "w") as fh:
-        fh.write("\n".join(md))
-    print(f"report: {len(made)} figures and index.md in {a.out}: " + ", ".join(n for n, _ in made))
+        fh.write(text)
+    with open(os.path.join(a.out, "index.html"), "w") as fh:
+        fh.write(markdown_html(text, a.out, title))
+    print(f"report: {len(made)} figures, index.md and index.html in {a.out}: " + ", ".join(n for n, _ in made))
     return 0
 
 
