@@ -626,7 +626,8 @@ def sensitivity_heatmap(f, out, made, detail):
     ax.set_ylabel("output")
     ax.set_title(f"sensitivity of each output to each input: {METHOD_LABEL[method]}", fontsize=9)
     fig.colorbar(im, ax=ax, fraction=0.04, pad=0.02, label=METHOD_LABEL[method])
-    save(fig, out, "sensitivity.png", made, heatmap_caption(method, detail), extra="; ".join(cells))
+    columns = "inputs=" + "|".join(input_label(f, n) for n in inputs)
+    save(fig, out, "sensitivity.png", made, heatmap_caption(method, detail), extra="; ".join([columns] + cells))
 
 
 def heatmap_caption(method, detail):

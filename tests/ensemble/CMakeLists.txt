@@ -91,12 +91,15 @@ add_test(NAME "sensitivity: 95 % bootstrap CIs cover the analytic indices in at 
 add_test(NAME "sensitivity: RMSE of the indices falls like N^-1/2 with a Monte Carlo base and faster with Sobol"
          COMMAND ${_py3} ${CMAKE_CURRENT_SOURCE_DIR}/check_sobol_models.py $<TARGET_FILE:tribomc> ${CMAKE_SOURCE_DIR}
                  ${CMAKE_CURRENT_BINARY_DIR}/sobol_slopes slopes)
-add_test(NAME "report: scripts/report.py writes every figure and index.md for small result files"
+add_test(NAME "report: scripts/report.py figures and index.md/html show the file's numbers (heatmap = ST, exceedance and classes = numpy on /samples); Chromium renders index.html"
          COMMAND ${_py3} ${CMAKE_CURRENT_SOURCE_DIR}/check_report.py $<TARGET_FILE:tribomc> ${CMAKE_SOURCE_DIR}
                  ${CMAKE_CURRENT_BINARY_DIR}/report)
 set_tests_properties("sensitivity: Ishigami and g-function through tribomc run give the analytic indices within their CIs"
-                     "report: scripts/report.py writes every figure and index.md for small result files"
                      PROPERTIES ENVIRONMENT "${TRIBOMC_TEST_ENV}" TIMEOUT 120)
+# ~40 s on an idle 2-core machine (four small runs, five reports, one Chromium screenshot); the
+# margin is for a loaded one.
+set_tests_properties("report: scripts/report.py figures and index.md/html show the file's numbers (heatmap = ST, exceedance and classes = numpy on /samples); Chromium renders index.html"
+                     PROPERTIES ENVIRONMENT "${TRIBOMC_TEST_ENV}" TIMEOUT 300)
 set_tests_properties("sensitivity: 95 % bootstrap CIs cover the analytic indices in at least 85 % of 32 seeds at N = 2^14"
                      "sensitivity: RMSE of the indices falls like N^-1/2 with a Monte Carlo base and faster with Sobol"
                      PROPERTIES ENVIRONMENT "${TRIBOMC_TEST_ENV}" TIMEOUT 1800 LABELS long)

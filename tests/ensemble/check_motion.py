@@ -95,7 +95,8 @@ def new_file(tribomc, src, work):
         check(lost.any() and np.all(tcl[lost] <= H), "contact_lost samples have tau_contact_lost <= horizon")
         ok = st == 0
         n = ok.sum()
-        bonf_z = norm_ppf(1 - 0.05 / 2 / 2 / 101)  # Bonferroni over the 101 points at alpha/2
+        T = f["series/tau"].shape[0]  # the survival points: the scene's output grid
+        bonf_z = norm_ppf(1 - 0.05 / 2 / 2 / T)  # Bonferroni over the T points at alpha/2
         eps = math.sqrt(math.log(2 / (0.05 / 2)) / (2 * n))  # DKW at alpha/2
         for ev, col in (("contact_lost", "tau_contact_lost"), ("rest", "tau_rest"), ("first_stick", "tau_first_stick")):
             s = f[f"summary/survival/{ev}"]

@@ -345,7 +345,7 @@ def main():
     idx = report(src, dim, os.path.join(work, "report_dim"))
     desc = png_description(os.path.join(work, "report_dim", "hist_p_max.png")) + \
         png_description(os.path.join(work, "report_dim", "bands.png"))
-    check("xlabel=p_max ylabel" in desc and "xlabel=τ" in desc and "[Pa]" not in desc and "In physical units" not in idx,
+    check("xlabel=p_max (dimensionless) ylabel" in desc and "xlabel=τ" in desc and "[Pa]" not in desc and "In physical units" not in idx,
           f"a file without scales stays dimensionless ({desc})")
     # The root scales missing (a run killed before its final phase) but the scene has [physical]:
     # summary takes the nominal scales from the scene and the row scales from /inputs.
