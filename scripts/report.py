@@ -1,23 +1,27 @@
 #!/usr/bin/python3
-"""Report of a tribomc result file: PNG figures and an index.md with the summary tables.
+"""Report of a tribomc result file: PNG figures, index.md with the tables, and a self-contained index.html.
 
-usage: /usr/bin/python3 scripts/report.py FILE.h5 --out DIR
+index.html holds the same content in one page, every figure embedded as a base64 data: URI (nothing
+else to fetch, nothing from the network).
 
-Figures (each written when the file has the data for it; index.md lists what was made):
+usage: /usr/bin/python3 scripts/report.py FILE.h5 --out DIR [--detail]
+
+Figures (each written when the file has the data for it; index.md lists what was made; every axis
+names its quantity and unit, read from the file's `units` attributes; docs/sensitivity.md "The report"):
+  classes.png              motion-type probabilities with their 95 % Wilson intervals on a log axis,
+                           each bar labelled (value, interval, "k of n samples", settled share);
+                           under 10 samples: too few to rank (/summary/orbit)
+  exceedance.png           P(output > limit) with its Wilson interval per limit of outputs.exceed
+  sensitivity.png          ONE heatmap outputs x inputs: ST (saltelli), else |PRCC|, else Morris mu*
+                           scaled, values printed in the cells (/sensitivity); cost only with --detail
+  bands.png                p, theta(1, tau) and wear over time: mean, 25-75 % and 5-95 % bands on the
+                           output grid, and beside each the per-sample p_max, theta_max, wear_final
   hist_<scalar>.png        histograms of p_max, theta_max, wear_final (/summary/<scalar>/histogram_*)
-  classes.png              motion-type probabilities with their 95 % Wilson intervals, each bar split
-                           into settled and unsettled samples (/summary/orbit, settled_counts)
-  motion_over_time.png     the motion type over tau: the timeline windows' class probabilities
-                           stacked, and each class with its 95 % Wilson band (/summary/orbit_timeline)
-  survival.png             P(contact still closed at tau), P(no rest yet), P(no stick yet): survival
-                           curves with the pointwise Wilson and the simultaneous band (/summary/survival)
-  bands.png                p, theta(1, tau) and wear over time: mean, 25-75 % and 5-95 % bands
-                           (/summary/series/<name>, /series/tau)
-  sobol_<output>.png       S1 and ST with their CIs per input (/sensitivity/<output>, saltelli designs);
-                           for other designs correlations_<output>.png (Spearman and PRCC with CIs)
-                           or morris_<output>.png (mu*, sigma)
-  regime.png               most likely orbit class over the two [regime] inputs, shaded by its
-                           probability (/regime)
+  motion_over_time.png     the timeline windows' class probabilities stacked, and each with its band
+  survival.png             P(contact still closed at tau), P(no rest yet), P(no stick yet)
+  sobol_<output>.png       --detail only: S1 and ST with their CIs per input; for other designs
+                           correlations_<output>.png (Spearman and PRCC) or morris_<output>.png
+  regime.png               most likely orbit class over the two [regime] inputs (/regime)
   bifurcation.png          impact speeds of the settled motion against the swept input (/bifurcation)
   convergence.png          CI width against N and wall time of a stop-on-target run (/convergence)
 
