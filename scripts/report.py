@@ -387,8 +387,10 @@ def survival(f, out, made, ph=None):
     ax.set_ylim(max(0.0, lowest - 0.05 * (1 - lowest) - 0.01), 1.005)
     ax.set_xlabel("τ (dimensionless time t/t*)" if ph is None else "t [s]")
     ax.set_ylabel("P(not reached by τ)" if ph is None else "P(not reached by t)")
-    if ax.get_legend_handles_labels()[0]:
-        ax.legend(fontsize=8, loc="lower left")
+    if not ax.get_legend_handles_labels()[0]:  # no sample reached any event: the table says P = 1
+        plt.close(fig)
+        return
+    ax.legend(fontsize=8, loc="lower left")
     n = max((int(g[ev]["n"][()]) for ev in g if "n" in g[ev]), default=0)
     ax.set_title(f"survival of the first-passage times ({n} samples with status ok)", fontsize=10)
     if never:
