@@ -47,6 +47,7 @@ import sys
 
 import h5py
 import matplotlib
+import matplotlib.ticker
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
@@ -826,10 +827,13 @@ def convergence(f, out, made):
             ax.axhline(target, color="r", ls="--", lw=1, label="target")
             ax.legend(fontsize=8)
         ax.set_xlabel(xl)
-        ax.set_ylabel("CI half-width")
+        ax.set_ylabel(with_unit(f"CI half-width of {outname}", result_unit(f, outname, None) if outname else ""))
     if len(n) >= 2:
         ref = w[0] * (n / n[0]) ** -0.5
         a1.loglog(n, ref, "k:", lw=1)
+    for ax in (a1, a2):  # minor tick labels of a log axis overlap
+        ax.xaxis.set_minor_formatter(matplotlib.ticker.NullFormatter())
+    fig.subplots_adjust(wspace=0.45)
     a1.set_title(f"{outname}: CI vs N (dotted: N^-1/2)", fontsize=9)
     a2.set_title("what the accuracy costs", fontsize=9)
     save(fig, out, "convergence.png", made, f"Half-width of the {outname} CI against N and against wall time, batch by batch.")
