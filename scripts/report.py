@@ -645,7 +645,7 @@ def heatmap_caption(method, detail):
             "abs_spearman": "|Spearman|, the rank correlation", "mu_star": "Morris μ* scaled by the output's largest μ*"}
     return ("Sensitivity of each output (row) to each input (column), the number in each cell: "
             + what[method] + " (docs/sensitivity.md). A value marked ! lies outside [0, 1]:"
-            " sampling error of the estimator (its CI half-width is in the table above). Rows in red rest on"
+            " sampling error of the estimator (its CI half-width is in the sensitivity table below). Rows in red rest on"
             f" fewer than {RARE} samples: too few to rank." + ("" if detail else " The solver's work (cost) is left"
             " out; --detail adds it and the per-output bar charts."))
 
