@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cerrno>
+#include <cstdint>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -18,6 +19,7 @@
 #include "tribomc/io/scene.hpp"
 #include "tribomc/model/errors.hpp"
 #include "tribomc/solver/work_precision.hpp"
+#include "wp_ensemble.hpp"
 
 namespace {
 
@@ -33,6 +35,8 @@ struct WpArgs {
     bool no_plot = false;
     std::string plot_script;
     std::vector<std::string> methods;
+    bool ensemble = false;  // --ensemble: the study over the scene's design (cmd_wp_ensemble.cpp)
+    std::int64_t pilot = 200;
 };
 
 // The plotting script: --plot-script, else scripts/ next to the working directory or above the binary.
@@ -72,6 +76,11 @@ void check_out_dir(const std::string& out) {
 
 void run_wp(const WpArgs& a) {
     check_out_dir(a.out);
+    if (a.ensemble) {
+        cli::WpEnsembleArgs e{a.scene, a.sets, a.out, a.pilot, a.no_plot, ""};
+        cli::set_exit_code(cli::run_wp_ensemble(e));
+        return;
+    }
     if (!a.plot_script.empty() && !fs::is_regular_file(a.plot_script))
         throw ConfigError("--plot-script", a.plot_script, "the path of scripts/plot_work_precision.py", "no such file");
     const io::Scene sc = io::load_scene(a.scene, a.sets);
@@ -157,6 +166,10 @@ const cli::Registrar reg(50, [](CLI::App& app) {
     cmd->add_option("--method", args.methods,
                     "sweep only these methods: colloc, rk, modal-none, modal-quasistatic, modal-memory, pde, direct");
     cmd->add_flag("--quick", args.quick, "three settings per method (a smoke run)");
+    cmd->add_flag("--ensemble", args.ensemble,
+                  "the ensemble study: solver bias of every reported statistic against its sampling half-width, "
+                  "on the first --pilot rows of the scene's design (under mpiexec like run)");
+    cmd->add_option("--pilot", args.pilot, "--ensemble: rows of the design solved at every setting (default 200)");
     cmd->add_flag("--no-plot", args.no_plot, "write the CSV only");
     cmd->add_option("--plot-script", args.plot_script, "path of scripts/plot_work_precision.py");
     cmd->callback([] { run_wp(args); });
