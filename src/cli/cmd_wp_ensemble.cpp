@@ -16,6 +16,7 @@
 #include "tribomc/ensemble/sampler.hpp"
 #include "tribomc/ensemble/target.hpp"
 #include "tribomc/model/errors.hpp"
+#include "tribomc/solver/result.hpp"
 #include "wp_ensemble.hpp"
 
 namespace tribomc::cli {
@@ -67,6 +68,28 @@ void write_outputs(const fs::path& dir, const std::vector<SettingResult>& res, s
     std::ofstream h(dir / "recommended.txt");
     for (const auto& kv : res[best].setting.sets) h << kv << '\n';
     if (!f || !g || !h) throw std::runtime_error("cannot write the study's files in " + dir.string());
+}
+
+// Every setting's pilot values, for checks outside the program (numpy on the file).
+void write_pilot(const fs::path& dir, const std::vector<ensemble::PilotSolves>& solves,
+                 const std::vector<std::int64_t>& rows) {
+    std::ofstream f(dir / "pilot.csv");
+    f << "setting,row,class,work";
+    for (const auto& n : solves[0].scalars) f << ',' << n;
+    f << '\n';
+    const std::size_t S = solves[0].scalars.size();
+    for (std::size_t s = 0; s < solves.size(); ++s)
+        for (std::size_t k = 0; k < rows.size(); ++k) {
+            f << s << ',' << rows[k] << ',' << solver::to_string(static_cast<solver::OrbitClass>(solves[s].cls[k]))
+              << ',' << solves[s].work[k];
+            for (std::size_t c = 0; c < S; ++c) {
+                char b[40];
+                std::snprintf(b, sizeof b, "%.17g", solves[s].values[k * S + c]);
+                f << ',' << b;
+            }
+            f << '\n';
+        }
+    if (!f) throw std::runtime_error("cannot write " + (dir / "pilot.csv").string());
 }
 
 void print_table(const std::vector<SettingResult>& res, std::size_t best, std::int64_t n, std::int64_t n_full) {
@@ -153,8 +176,9 @@ int study(const WpEnsembleArgs& a, int rank) {
     const std::size_t best = ensemble::recommend(res);
     const fs::path dir(a.out);
     write_outputs(dir, res, best);
+    write_pilot(dir, solves, rows);
     print_table(res, best, static_cast<std::int64_t>(rows.size()), n_full);
-    std::printf("wrote %s/ensemble_precision.csv, settings.csv, recommended.txt; the study: %.2f rank-seconds of "
+    std::printf("wrote %s/ensemble_precision.csv, settings.csv, recommended.txt, pilot.csv; the study: %.2f rank-seconds of "
                 "solves, %.2f s wall\n",
                 dir.c_str(), rank_seconds, MPI_Wtime() - t0);
     if (!a.no_plot) plot(a, dir);
