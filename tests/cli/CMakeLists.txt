@@ -52,3 +52,11 @@ add_test(NAME "cli: the bronze bush at rest runs away (class runaway, scalars at
                  ${CMAKE_CURRENT_BINARY_DIR}/runaway)
 set_tests_properties("cli: the bronze bush at rest runs away (class runaway, scalars at tau_runaway, series NaN after); summary and report say P(seizure)"
   PROPERTIES LABELS cli ENVIRONMENT "${TRIBOMC_TEST_ENV}" TIMEOUT 120)
+# The ensemble accuracy study (issue 16; docs/work-precision.md "The ensemble study"): edge cases,
+# the CSV's columns, biases and half-widths against numpy on pilot.csv, 1 and 2 ranks alike,
+# Saltelli pilots in whole base indices, failures reported per setting.
+add_test(NAME "cli: work-precision --ensemble: edge cases exit 2, biases and half-widths as numpy on pilot.csv, the same on 1 and 2 ranks, failures reported"
+         COMMAND ${_py} ${CMAKE_CURRENT_SOURCE_DIR}/check_ensemble_precision.py $<TARGET_FILE:tribomc> ${CMAKE_SOURCE_DIR}
+                 ${CMAKE_CURRENT_BINARY_DIR}/ensemble_precision)
+set_tests_properties("cli: work-precision --ensemble: edge cases exit 2, biases and half-widths as numpy on pilot.csv, the same on 1 and 2 ranks, failures reported"
+  PROPERTIES LABELS cli ENVIRONMENT "${TRIBOMC_TEST_ENV}" TIMEOUT 180)
