@@ -37,6 +37,7 @@ struct WpArgs {
     std::vector<std::string> methods;
     bool ensemble = false;  // --ensemble: the study over the scene's design (cmd_wp_ensemble.cpp)
     std::int64_t pilot = 200;
+    std::string ladder = "default";
 };
 
 // The plotting script: --plot-script, else scripts/ next to the working directory or above the binary.
@@ -77,7 +78,7 @@ void check_out_dir(const std::string& out) {
 void run_wp(const WpArgs& a) {
     check_out_dir(a.out);
     if (a.ensemble) {
-        cli::WpEnsembleArgs e{a.scene, a.sets, a.out, a.pilot, a.no_plot, ""};
+        cli::WpEnsembleArgs e{a.scene, a.sets, a.out, a.pilot, a.ladder, a.no_plot, ""};
         cli::set_exit_code(cli::run_wp_ensemble(e));
         return;
     }
@@ -170,6 +171,9 @@ const cli::Registrar reg(50, [](CLI::App& app) {
                   "the ensemble study: solver bias of every reported statistic against its sampling half-width, "
                   "on the first --pilot rows of the scene's design (under mpiexec like run)");
     cmd->add_option("--pilot", args.pilot, "--ensemble: rows of the design solved at every setting (default 200)");
+    cmd->add_option("--ladder", args.ladder,
+                    "--ensemble: default (modes and tail, colloc_rtol, PDE points, DOP853 rtol), or direct (the "
+                    "O(N^2) direct method's steps 0.025 to 0.00625)");
     cmd->add_flag("--no-plot", args.no_plot, "write the CSV only");
     cmd->add_option("--plot-script", args.plot_script, "path of scripts/plot_work_precision.py");
     cmd->callback([] { run_wp(args); });

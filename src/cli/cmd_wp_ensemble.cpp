@@ -158,7 +158,7 @@ int study(const WpEnsembleArgs& a, int rank) {
     std::int64_t n_full = 0;
     for (std::int64_t i = 0; i < sampler.rows(); ++i) n_full += sampler.counts_for_summary(i);
     const bool grid = sampler.design().kind() == uq::DesignKind::Grid;
-    const auto ladder = ensemble::precision_ladder();
+    const auto ladder = ensemble::precision_ladder(a.ladder);
     std::vector<ensemble::PilotSolves> solves;
     double rank_seconds = 0;
     for (const auto& s : ladder) {

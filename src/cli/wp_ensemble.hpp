@@ -13,6 +13,7 @@ struct WpEnsembleArgs {
     std::vector<std::string> sets;
     std::string out;
     std::int64_t pilot = 200;
+    std::string ladder = "default";
     bool no_plot = false;
     std::string plot_script;  // scripts/plot_ensemble_precision.py, found as the per-sample one
 };

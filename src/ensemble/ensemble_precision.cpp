@@ -34,7 +34,15 @@ std::string PrecisionSetting::label() const {
     return s;
 }
 
-std::vector<PrecisionSetting> precision_ladder() {
+std::vector<PrecisionSetting> precision_ladder(const std::string& which) {
+    if (which != "default" && which != "direct") throw ConfigError("--ladder", which, "default, direct");
+    if (which == "direct") {
+        std::vector<PrecisionSetting> L = {{modal(200, "memory", "1e-10")}};
+        for (const char* h : {"0.025", "0.0125", "0.00625"})
+            L.push_back({{"solver.heat=direct", std::string("solver.direct_step=") + h, "solver.rtol=1e-10",
+                          "solver.atol=1e-12"}});
+        return L;
+    }
     // Tight: 200 modes with the memory tail at colloc_rtol 1e-10 (the per-sample study's
     // reference family; docs/work-precision.md). Each sweep varies one knob around the solver's
     // defaults (60 modes, memory tail, colloc_rtol 1e-6), from below the rule to above it.

@@ -60,3 +60,10 @@ add_test(NAME "cli: work-precision --ensemble: edge cases exit 2, biases and hal
                  ${CMAKE_CURRENT_BINARY_DIR}/ensemble_precision)
 set_tests_properties("cli: work-precision --ensemble: edge cases exit 2, biases and half-widths as numpy on pilot.csv, the same on 1 and 2 ranks, failures reported"
   PROPERTIES LABELS cli ENVIRONMENT "${TRIBOMC_TEST_ENV}" TIMEOUT 180)
+# The known error law through the ensemble study (issue 16 "Checks"): the direct heat method's bias
+# of mean theta_max over steps 0.025 to 0.00625 has a fitted order in [1.5, 3] (~70 s on 2 ranks).
+add_test(NAME "cli: work-precision --ensemble --ladder direct: the fitted order of the bias of mean theta_max is in [1.5, 3]"
+         COMMAND ${_py} ${CMAKE_CURRENT_SOURCE_DIR}/check_ensemble_direct_order.py $<TARGET_FILE:tribomc> ${CMAKE_SOURCE_DIR}
+                 ${CMAKE_CURRENT_BINARY_DIR}/ensemble_direct_order)
+set_tests_properties("cli: work-precision --ensemble --ladder direct: the fitted order of the bias of mean theta_max is in [1.5, 3]"
+  PROPERTIES LABELS "cli;long" ENVIRONMENT "${TRIBOMC_TEST_ENV}" TIMEOUT 600)

@@ -28,8 +28,10 @@ struct PrecisionSetting {
 
 /// [0] the tight reference, then the default ladder (modes and tail, colloc_rtol, PDE points,
 /// DOP853 rtol; not the O(N²) direct method). solver.chatter_speed is never changed: `impacts`
-/// depends on it by definition.
-std::vector<PrecisionSetting> precision_ladder();
+/// depends on it by definition. which = "direct": the tight reference and the direct method at
+/// steps 0.025, 0.0125, 0.00625 on DOP853 at rtol 1e-10 (its known error law, docs/work-precision.md).
+/// Throws ConfigError("--ladder") for another name.
+std::vector<PrecisionSetting> precision_ladder(const std::string& which = "default");
 
 /// The pilot: the first `n` rows of the design; Saltelli and Morris designs in whole base indices
 /// or trajectories (n rounded up to a multiple of d + 2 or d + 1). Throws ConfigError("--pilot")
