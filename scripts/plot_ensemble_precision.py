@@ -109,7 +109,7 @@ def main(d, out):
         title += ". Indicators that never flipped: bias bounded by 3/n = %.3g (not drawn)" % flip_free_bound
     fig.suptitle(title, fontsize=10)
     fig.tight_layout(rect=(0, 0.08, 1, 0.95))
-    fig.savefig(out, dpi=100)
+    fig.savefig(out, dpi=90)
 
 
 if __name__ == "__main__":
