@@ -85,6 +85,7 @@ FILES = {
                         '[correlation]\nrank = [[1.0, 0.3], [0.3, 1.0]]\n[design]\nkind = "morris"\n',
     "direct.toml": '[model]\ngamma1 = 0.5\n[solver]\nheat = "direct"\nhorizon = 100.0\n',
     "heat.toml": "[model]\ngamma1 = 0.5\n[solver]\nhorizon = 5.0\n",
+    "heat_unc.toml": "[model]\ngamma1 = 0.5\n[solver]\nhorizon = 5.0\n" + UNIFORM_K + "[design]\nkind = \"lhs\"\nsamples = 8\n",
     # The scene of issue 19: 100000 samples x 5 series x 5e6 points = 20 TB (tests/ensemble/scenes/huge.toml).
     "twenty-tb.toml": BUSH + UNIFORM_K + '[outputs]\ngrid = { start = 0.0, stop = 20.0, points = 5000000 }\n'
                  'series = ["phi", "v", "p", "theta", "wear"]\n[design]\nkind = "lhs"\nsamples = 100000\n',
@@ -308,6 +309,10 @@ CASES = [
      ["--method = rk4", "modal-memory"], {"absent": ["wp"]}),
     ("work-precision", "--plot-script missing", ["T", "work-precision", "heat.toml", "--out", "wp", "--plot-script", "no.py"],
      ["--plot-script = no.py", "no such file"], {"absent": ["wp"]}),
+    ("work-precision", "--ensemble without uncertain inputs", ["T", "work-precision", "heat.toml", "--out", "wp", "--ensemble"],
+     ["uncertain = (none)", "no uncertain inputs"], {"absent": ["wp"]}),
+    ("work-precision", "--ensemble --pilot 1", ["T", "work-precision", "heat_unc.toml", "--out", "wp", "--ensemble", "--pilot", "1"],
+     ["--pilot = 1", "2 <= pilot <="], {"absent": ["wp"]}),
 ]
 
 
