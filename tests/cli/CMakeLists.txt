@@ -67,3 +67,10 @@ add_test(NAME "cli: work-precision --ensemble --ladder direct: the fitted order 
                  ${CMAKE_CURRENT_BINARY_DIR}/ensemble_direct_order)
 set_tests_properties("cli: work-precision --ensemble --ladder direct: the fitted order of the bias of mean theta_max is in [1.5, 3]"
   PROPERTIES LABELS "cli;long" ENVIRONMENT "${TRIBOMC_TEST_ENV}" TIMEOUT 600)
+# The recommendation holds (issue 16 "Checks"): full runs of default.toml at the recommended and the
+# tight setting agree within 0.1 half-width plus the bias interval, statistic by statistic (~1-2 min).
+add_test(NAME "cli: work-precision --ensemble: full runs at the recommended and the tight setting agree within 0.1 half-width plus the bias interval"
+         COMMAND ${_py} ${CMAKE_CURRENT_SOURCE_DIR}/check_ensemble_recommendation.py $<TARGET_FILE:tribomc> ${CMAKE_SOURCE_DIR}
+                 ${CMAKE_CURRENT_BINARY_DIR}/ensemble_recommendation)
+set_tests_properties("cli: work-precision --ensemble: full runs at the recommended and the tight setting agree within 0.1 half-width plus the bias interval"
+  PROPERTIES LABELS "cli;long" ENVIRONMENT "${TRIBOMC_TEST_ENV}" TIMEOUT 900)
