@@ -41,9 +41,27 @@ def families(setting):
     return out
 
 
+def grid_figure(d, settings, out):
+    """A grid design has no sampling half-width: its rule is the class-change rate, drawn against cost."""
+    fig, ax = plt.subplots(figsize=(8, 4.5))
+    for s in settings:
+        c, r = 1e3 * float(s["seconds_per_sample"]), float(s["class_change_rate"])
+        ax.plot([c], [r], "o", color="tab:green" if s["recommended"] == "1" else "tab:blue")
+        ax.annotate(s["setting"], (c, r), fontsize=7, rotation=30)
+    ax.set_xlabel("cost per sample [rank-ms]")
+    ax.set_ylabel("class-change rate against the tight setting")
+    ax.set_title("%s: a grid design; the rule is a class-change rate of 0 (green: recommended)" %
+                 os.path.basename(os.path.normpath(d)), fontsize=10)
+    ax.grid(True, alpha=0.3)
+    fig.tight_layout()
+    fig.savefig(out, dpi=90)
+
+
 def main(d, out):
     rows = list(csv.DictReader(open(os.path.join(d, "ensemble_precision.csv"))))
     settings = list(csv.DictReader(open(os.path.join(d, "settings.csv"))))
+    if all(math.isnan(float(r["halfwidth"])) for r in rows):
+        return grid_figure(d, settings, out)
     ref = settings[0]["setting"]
     cost = {s["setting"]: 1e3 * float(s["seconds_per_sample"]) for s in settings}
     rec = [s["setting"] for s in settings if s["recommended"] == "1"][0]

@@ -173,7 +173,7 @@ const cli::Registrar reg(50, [](CLI::App& app) {
     cmd->add_option("--pilot", args.pilot, "--ensemble: rows of the design solved at every setting (default 200)");
     cmd->add_option("--ladder", args.ladder,
                     "--ensemble: default (modes and tail, colloc_rtol, PDE points, DOP853 rtol), or direct (the "
-                    "O(N^2) direct method's steps 0.025 to 0.00625)");
+                    "O(N^2) direct method's steps 0.025 to 0.00625), or rtol (DOP853 only: a scene without heat)");
     cmd->add_flag("--no-plot", args.no_plot, "write the CSV only");
     cmd->add_option("--plot-script", args.plot_script, "path of scripts/plot_work_precision.py");
     cmd->callback([] { run_wp(args); });

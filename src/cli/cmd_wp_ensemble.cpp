@@ -42,8 +42,9 @@ io::Scene checked_scene(const WpEnsembleArgs& a) {
                           "the scene has no uncertain inputs, so it has no ensemble to study");
     if (sc.problem.params.kind != model::ModelKind::Bush)
         throw ConfigError("model.kind", "a test model", "the bush model (the study varies its solver settings)");
-    if (!sc.problem.effects.heat)
-        throw ConfigError("effects.heat", "false", "true (the ladder varies the heat method's knobs)");
+    if (!sc.problem.effects.heat && a.ladder != "rtol")
+        throw ConfigError("--ladder", a.ladder, "rtol for a scene without heat (effects.heat = false)",
+                          "the ladder varies the heat method's knobs");
     return sc;
 }
 
@@ -92,10 +93,13 @@ void write_pilot(const fs::path& dir, const std::vector<ensemble::PilotSolves>& 
     if (!f) throw std::runtime_error("cannot write " + (dir / "pilot.csv").string());
 }
 
-void print_table(const std::vector<SettingResult>& res, std::size_t best, std::int64_t n, std::int64_t n_full) {
-    std::printf("ensemble work-precision: %lld pilot rows, half-widths projected at N = %lld; the tight reference "
-                "is setting 0; solver.chatter_speed kept at the scene's value (impacts depends on it)\n",
-                static_cast<long long>(n), static_cast<long long>(n_full));
+// n: the pilot rows that count for the statistics (of `rows` solved).
+void print_table(const std::vector<SettingResult>& res, std::size_t best, std::size_t rows, std::int64_t n,
+                 std::int64_t n_full) {
+    std::printf("ensemble work-precision: %zu pilot rows (%lld count for the statistics), half-widths projected at "
+                "N = %lld; the tight reference is setting 0; solver.chatter_speed kept at the scene's value (impacts "
+                "depends on it)\n",
+                rows, static_cast<long long>(n), static_cast<long long>(n_full));
     std::printf("%3s %9s %11s %6s %9s %8s %-24s %4s %8s %-24s %4s  %s\n", "#", "ms/sample", "work/sample", "failed",
                 "class-chg", "worst", "worst statistic", "pass", "worst*", "worst statistic*", "pass*", "setting (--set)");
     for (std::size_t i = 0; i < res.size(); ++i) {
@@ -112,6 +116,8 @@ void print_table(const std::vector<SettingResult>& res, std::size_t best, std::i
     std::printf("recommended (setting %zu, %.4f ms/sample):%s\n", best, 1e3 * res[best].seconds_per_sample,
                 args.c_str());
     if (best == 0) std::printf("  no cheaper setting of the ladder passes: the tight reference is recommended\n");
+    else if (res[best].worst == "class changes")  // a grid design: no half-width, the rule is no class change
+        std::printf("  by the grid design's rule: class-change rate %.3g\n", res[best].class_change_rate);
     else std::printf("  binding statistic: %s (%.3g of its half-width)\n", res[best].worst.c_str(), res[best].worst_ratio);
     const std::size_t alt = ensemble::recommend(res, true);
     if (alt == best) return;
@@ -177,7 +183,7 @@ int study(const WpEnsembleArgs& a, int rank) {
     const fs::path dir(a.out);
     write_outputs(dir, res, best);
     write_pilot(dir, solves, rows);
-    print_table(res, best, static_cast<std::int64_t>(rows.size()), n_full);
+    print_table(res, best, rows.size(), std::count(counts.begin(), counts.end(), std::int8_t{1}), n_full);
     std::printf("wrote %s/ensemble_precision.csv, settings.csv, recommended.txt, pilot.csv; the study: %.2f rank-seconds of "
                 "solves, %.2f s wall\n",
                 dir.c_str(), rank_seconds, MPI_Wtime() - t0);

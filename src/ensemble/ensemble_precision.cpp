@@ -5,6 +5,8 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 #include <limits>
 
 #include "tribomc/ensemble/sampler.hpp"
@@ -35,7 +37,17 @@ std::string PrecisionSetting::label() const {
 }
 
 std::vector<PrecisionSetting> precision_ladder(const std::string& which) {
-    if (which != "default" && which != "direct") throw ConfigError("--ladder", which, "default, direct");
+    if (which != "default" && which != "direct" && which != "rtol")
+        throw ConfigError("--ladder", which, "default, direct, rtol");
+    if (which == "rtol") {  // a scene without heat: only the DOP853 step's tolerance is a knob
+        std::vector<PrecisionSetting> L;
+        for (const char* r : {"1e-12", "1e-4", "1e-6", "1e-8", "1e-10"}) {
+            char ab[32];
+            std::snprintf(ab, sizeof ab, "%.0e", std::atof(r) * 1e-2);
+            L.push_back({{std::string("solver.rtol=") + r, std::string("solver.atol=") + ab}});
+        }
+        return L;
+    }
     if (which == "direct") {
         std::vector<PrecisionSetting> L = {{modal(200, "memory", "1e-10")}};
         for (const char* h : {"0.025", "0.0125", "0.00625"})

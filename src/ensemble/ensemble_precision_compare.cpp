@@ -139,8 +139,8 @@ SettingResult compare_setting(const io::Scene& scene, const PrecisionSetting& s,
         r.class_change_rate = out.class_change_rate;
     }
     if (grid) {
-        out.passes = out.class_change_rate == 0;
-        out.worst = "class changes";
+        out.passes = out.passes_flip_free = out.class_change_rate == 0;
+        out.worst = out.worst_flip_free = "class changes";
         out.worst_ratio = out.class_change_rate;
         return out;
     }

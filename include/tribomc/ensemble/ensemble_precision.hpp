@@ -30,6 +30,7 @@ struct PrecisionSetting {
 /// DOP853 rtol; not the O(N²) direct method). solver.chatter_speed is never changed: `impacts`
 /// depends on it by definition. which = "direct": the tight reference and the direct method at
 /// steps 0.025, 0.0125, 0.00625 on DOP853 at rtol 1e-10 (its known error law, docs/work-precision.md).
+/// which = "rtol" (what a scene without heat gets): DOP853 rtol 1e-12 (the reference), 1e-4 … 1e-10.
 /// Throws ConfigError("--ladder") for another name.
 std::vector<PrecisionSetting> precision_ladder(const std::string& which = "default");
 
