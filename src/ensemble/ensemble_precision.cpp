@@ -8,6 +8,8 @@
 #include <cstdio>
 #include <cstdlib>
 #include <limits>
+#include <stdexcept>
+#include <string>
 
 #include "tribomc/ensemble/sampler.hpp"
 #include "tribomc/ensemble/target.hpp"
@@ -111,7 +113,14 @@ PilotSolves solve_pilot(MPI_Comm comm, const io::Scene& scene, const std::vector
         const std::string unmapped = io::sample_params(scene, names, x.data(), pr.params);
         solver::SampleResult r;
         r.status = solver::Status::Failed;
-        if (unmapped.empty()) r = solver::solve(pr);
+        if (unmapped.empty()) {
+            try {
+                r = solver::solve(pr);
+            } catch (const std::exception& e) {  // as `run`: the sample fails, the study goes on
+                r.status = solver::Status::Failed;
+                r.reason = std::string("exception: ") + e.what();
+            }
+        }
         const bool ok = unmapped.empty() && r.ok();
         for (std::size_t c = 0; c < S; ++c) buf[k * S + c] = ok ? solver::get_scalar(r.scalars, p.scalars[c]) : kNaN;
         buf[n * S + k] = static_cast<double>(ok ? r.orbit.cls : solver::OrbitClass::failed);
