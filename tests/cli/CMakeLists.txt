@@ -52,3 +52,25 @@ add_test(NAME "cli: the bronze bush at rest runs away (class runaway, scalars at
                  ${CMAKE_CURRENT_BINARY_DIR}/runaway)
 set_tests_properties("cli: the bronze bush at rest runs away (class runaway, scalars at tau_runaway, series NaN after); summary and report say P(seizure)"
   PROPERTIES LABELS cli ENVIRONMENT "${TRIBOMC_TEST_ENV}" TIMEOUT 120)
+# The ensemble accuracy study (issue 16; docs/work-precision.md "The ensemble study"): edge cases,
+# the CSV's columns, biases and half-widths against numpy on pilot.csv, 1 and 2 ranks alike,
+# Saltelli pilots in whole base indices, failures reported per setting.
+add_test(NAME "cli: work-precision --ensemble: edge cases exit 2, biases and half-widths as numpy on pilot.csv, the same on 1 and 2 ranks, failures reported"
+         COMMAND ${_py} ${CMAKE_CURRENT_SOURCE_DIR}/check_ensemble_precision.py $<TARGET_FILE:tribomc> ${CMAKE_SOURCE_DIR}
+                 ${CMAKE_CURRENT_BINARY_DIR}/ensemble_precision)
+set_tests_properties("cli: work-precision --ensemble: edge cases exit 2, biases and half-widths as numpy on pilot.csv, the same on 1 and 2 ranks, failures reported"
+  PROPERTIES LABELS cli ENVIRONMENT "${TRIBOMC_TEST_ENV}" TIMEOUT 180)
+# The known error law through the ensemble study (issue 16 "Checks"): the direct heat method's bias
+# of mean theta_max over steps 0.025 to 0.00625 has a fitted order in [1.5, 3] (~70 s on 2 ranks).
+add_test(NAME "cli: work-precision --ensemble --ladder direct: the fitted order of the bias of mean theta_max is in [1.5, 3]"
+         COMMAND ${_py} ${CMAKE_CURRENT_SOURCE_DIR}/check_ensemble_direct_order.py $<TARGET_FILE:tribomc> ${CMAKE_SOURCE_DIR}
+                 ${CMAKE_CURRENT_BINARY_DIR}/ensemble_direct_order)
+set_tests_properties("cli: work-precision --ensemble --ladder direct: the fitted order of the bias of mean theta_max is in [1.5, 3]"
+  PROPERTIES LABELS "cli;long" ENVIRONMENT "${TRIBOMC_TEST_ENV}" TIMEOUT 600)
+# The recommendation holds (issue 16 "Checks"): full runs of default.toml at the recommended and the
+# tight setting agree within 0.1 half-width plus the bias interval, statistic by statistic (~1-2 min).
+add_test(NAME "cli: work-precision --ensemble: full runs at the recommended and the tight setting agree within 0.1 half-width plus the bias interval"
+         COMMAND ${_py} ${CMAKE_CURRENT_SOURCE_DIR}/check_ensemble_recommendation.py $<TARGET_FILE:tribomc> ${CMAKE_SOURCE_DIR}
+                 ${CMAKE_CURRENT_BINARY_DIR}/ensemble_recommendation)
+set_tests_properties("cli: work-precision --ensemble: full runs at the recommended and the tight setting agree within 0.1 half-width plus the bias interval"
+  PROPERTIES LABELS "cli;long" ENVIRONMENT "${TRIBOMC_TEST_ENV}" TIMEOUT 900)
