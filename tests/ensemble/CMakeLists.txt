@@ -91,12 +91,15 @@ add_test(NAME "sensitivity: 95 % bootstrap CIs cover the analytic indices in at 
 add_test(NAME "sensitivity: RMSE of the indices falls like N^-1/2 with a Monte Carlo base and faster with Sobol"
          COMMAND ${_py3} ${CMAKE_CURRENT_SOURCE_DIR}/check_sobol_models.py $<TARGET_FILE:tribomc> ${CMAKE_SOURCE_DIR}
                  ${CMAKE_CURRENT_BINARY_DIR}/sobol_slopes slopes)
-add_test(NAME "report: scripts/report.py writes every figure and index.md for small result files"
+add_test(NAME "report: scripts/report.py figures and index.md/html show the file's numbers (heatmap = ST, exceedance and classes = numpy on /samples); Chromium renders index.html"
          COMMAND ${_py3} ${CMAKE_CURRENT_SOURCE_DIR}/check_report.py $<TARGET_FILE:tribomc> ${CMAKE_SOURCE_DIR}
                  ${CMAKE_CURRENT_BINARY_DIR}/report)
 set_tests_properties("sensitivity: Ishigami and g-function through tribomc run give the analytic indices within their CIs"
-                     "report: scripts/report.py writes every figure and index.md for small result files"
                      PROPERTIES ENVIRONMENT "${TRIBOMC_TEST_ENV}" TIMEOUT 120)
+# ~40 s on an idle 2-core machine (four small runs, five reports, one Chromium screenshot); the
+# margin is for a loaded one.
+set_tests_properties("report: scripts/report.py figures and index.md/html show the file's numbers (heatmap = ST, exceedance and classes = numpy on /samples); Chromium renders index.html"
+                     PROPERTIES ENVIRONMENT "${TRIBOMC_TEST_ENV}" TIMEOUT 300)
 set_tests_properties("sensitivity: 95 % bootstrap CIs cover the analytic indices in at least 85 % of 32 seeds at N = 2^14"
                      "sensitivity: RMSE of the indices falls like N^-1/2 with a Monte Carlo base and faster with Sobol"
                      PROPERTIES ENVIRONMENT "${TRIBOMC_TEST_ENV}" TIMEOUT 1800 LABELS long)
@@ -153,3 +156,19 @@ foreach(mode sizes refuse allow-large reads memory)
                    ${CMAKE_CURRENT_BINARY_DIR}/preflight_${mode} ${mode})
   set_tests_properties("preflight: ${_pf_${mode}}" PROPERTIES ENVIRONMENT "${TRIBOMC_TEST_ENV}" TIMEOUT 300 LABELS mpi)
 endforeach()
+
+# tribomc summary answers first (docs/sensitivity.md "Reading the summary"): layout, bounded
+# intervals, the too-few flag, the one sensitivity table, indices outside [0, 1], Spearman/PRCC.
+add_test(NAME "summary answers first: intervals in [0, 1], too few to rank, one sensitivity table = /sensitivity, out-of-range indices and Spearman/PRCC disagreements, against numpy"
+         COMMAND ${_py3} ${CMAKE_CURRENT_SOURCE_DIR}/check_summary_layout.py $<TARGET_FILE:tribomc> ${CMAKE_SOURCE_DIR}
+                 ${CMAKE_CURRENT_BINARY_DIR}/summary_layout)
+set_tests_properties("summary answers first: intervals in [0, 1], too few to rank, one sensitivity table = /sensitivity, out-of-range indices and Spearman/PRCC disagreements, against numpy"
+                     PROPERTIES ENVIRONMENT "${TRIBOMC_TEST_ENV}" TIMEOUT 300)
+
+# /summary/<scalar>/mean_ci from the replicates of a randomised design (issue 17, defect 6),
+# recomputed with numpy/scipy from /samples grouped by replicate.
+add_test(NAME "ensemble: mean_ci of a design with replicates is the t-interval over the replicate means (numpy)"
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_replicate_ci.py $<TARGET_FILE:tribomc>
+                 ${CMAKE_CURRENT_BINARY_DIR}/replicate_ci)
+set_tests_properties("ensemble: mean_ci of a design with replicates is the t-interval over the replicate means (numpy)"
+                     PROPERTIES ENVIRONMENT "${TRIBOMC_TEST_ENV}" TIMEOUT 120)
