@@ -16,6 +16,15 @@
 
 namespace tribomc::cli::summary {
 
+// A statistic's solver bias from the run's accuracy pilot (/run/accuracy, solver.accuracy_pilot):
+// bound = max(|bias_ci_low|, |bias_ci_high|) in the file's (dimensionless) units, ratio = bound
+// over the half-width of the run's own interval of that statistic. NaN: the file has none.
+struct SolverBias {
+    double bound = NAN, ratio = NAN;
+    bool no_flips = false;  // an indicator that never changed in the pilot: bound = 3/n (rule of three)
+    bool present() const { return !std::isnan(bound); }
+};
+
 struct ScalarSummary {
     std::string name;
     double mean = NAN, std = NAN, ci_lo = NAN, ci_hi = NAN;
@@ -30,6 +39,7 @@ struct ScalarSummary {
     // "Reading the summary"). ci_method names which.
     double t_lo = NAN, t_hi = NAN;
     std::string ci_method = "student_t";
+    SolverBias bias;  // of the mean, from /run/accuracy (summary_accuracy.cpp)
 };
 
 // The range of one per-sample scale over the rows that count (--units physical).
@@ -48,6 +58,8 @@ struct Summary {
     std::vector<std::string> classes;
     std::vector<std::int64_t> counts;
     std::vector<double> prob, prob_ci;
+    std::vector<SolverBias> class_bias;  // per class (empty without /run/accuracy)
+    std::int64_t accuracy_pilot_rows = 0;  // /run/accuracy/pilot_rows; 0: no pilot estimate
     std::vector<std::int64_t> settled_counts;  // /summary/orbit/settled_counts (empty in older files)
     // /summary/orbit_timeline: the motion type per window (K × classes, row-major).
     struct Timeline {
@@ -86,6 +98,7 @@ struct Summary {
         double value = NAN;         // the limit: dimensionless, or in `unit`
         double probability = NAN, lo = NAN, hi = NAN;
         std::int64_t n = 0, exceed = 0;
+        SolverBias bias;
     };
     std::vector<Exceed> exceed;
     // /summary/conditional/<class>/<scalar>/: mean, std and n of the scalars given the class.
@@ -116,6 +129,11 @@ struct Summary {
 
 // summary_load.cpp
 Summary load(const std::string& path);
+// summary_accuracy.cpp: /run/accuracy's pilot estimate beside each interval (issue 16 item 5).
+void load_accuracy(std::int64_t file, Summary& s);  // file: an hid_t, after the statistics are read
+// "solver bias ≤ x, y of the interval", or "" when the file has no estimate for it. lo, hi: the
+// interval as printed; `converted`: the values were put in SI, so x is y times its half-width.
+std::string bias_note(const SolverBias& b, double lo, double hi, bool converted);
 // summary_physical.cpp
 void to_physical_units(Summary& s);
 bool is_physical(const Summary& s);

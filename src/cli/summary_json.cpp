@@ -90,6 +90,11 @@ void write_sensitivity_table_json(io::JsonWriter& w, const Summary& s, bool all)
     w.end_object().end_object();
 }
 
+// "solver_bias": {bound, of_halfwidth} from /run/accuracy (summary_accuracy.cpp), when the file has it.
+void write_bias_json(io::JsonWriter& w, const SolverBias& b) {
+    if (b.present()) w.key("solver_bias").begin_object().field("bound", b.bound).field("of_halfwidth", b.ratio).field("no_flips", b.no_flips).end_object();
+}
+
 // "scalars": the statistics of each scalar, with the interval method.
 void write_scalars_json(io::JsonWriter& w, const Summary& s) {
     w.key("scalars").begin_object();
@@ -101,6 +106,7 @@ void write_scalars_json(io::JsonWriter& w, const Summary& s) {
         w.key("mean_ci").begin_array().value(x.ci_lo).value(x.ci_hi).end_array().field("mean_ci_method", x.ci_method);
         if (x.ci_method != "student_t") w.key("mean_ci_student_t").begin_array().value(x.t_lo).value(x.t_hi).end_array();
         w.field("quantile_levels", x.levels).field("quantiles", x.quantiles);
+        write_bias_json(w, x.bias);
         w.end_object();
     }
     w.end_object();
@@ -117,6 +123,14 @@ void write_orbit_json(io::JsonWriter& w, const Summary& s) {
         w.end_array();
         if (!s.settled_counts.empty()) w.field("settled_counts", s.settled_counts);
         w.field("too_few_to_rank", class_flags(s));
+        if (s.accuracy_pilot_rows > 0) {
+            w.key("solver_bias").begin_array();
+            for (const SolverBias& b : s.class_bias) {
+                if (b.present()) w.begin_object().field("bound", b.bound).field("of_halfwidth", b.ratio).field("no_flips", b.no_flips).end_object();
+                else w.null();
+            }
+            w.end_array();
+        }
         w.end_object();
         if (const auto z = seizure(s)) {  // a physical file: P(runaway) is P(seizure) (issue 15)
             w.key("seizure").begin_object().field("count", z->count).field("n", z->n).field("probability", z->probability);
@@ -131,7 +145,9 @@ void write_orbit_json(io::JsonWriter& w, const Summary& s) {
             w.begin_object().field("output", x.output).field("limit", x.value).field("exceed", x.exceed);
             w.field("unit", x.unit.empty() ? "dimensionless" : x.unit).field("limit_text", x.limit);
             w.field("n", x.n).field("probability", x.probability).field("too_few_to_rank", too_few_to_rank(x.exceed, x.n));
-            w.key("ci").begin_array().value(x.lo).value(x.hi).end_array().end_object();
+            w.key("ci").begin_array().value(x.lo).value(x.hi).end_array();
+            write_bias_json(w, x.bias);
+            w.end_object();
         }
         w.end_array();
     }

@@ -184,6 +184,7 @@ Summary load(const std::string& path) {
         s.bif_samples = static_cast<std::int64_t>(io::read_int64s(f, "bifurcation/orbit").size());
         s.bif_points = static_cast<std::int64_t>(io::read_doubles(f, "bifurcation/v_impact").size());
     }
+    load_accuracy(f, s);  // after the statistics it sets beside (summary_accuracy.cpp)
     return s;
 }
 

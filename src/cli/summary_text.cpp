@@ -59,7 +59,8 @@ void print_class_table(const Summary& s, bool all) {
             settled = fmt::format(" {:>8} {:>9}", "-", "-");
         fmt::print("{:<16} {:>8}{} {:>12} {:>27}{}\n", s.classes[k], s.counts[k], settled,
                    num(k < s.prob.size() ? s.prob[k] : NAN), fmt::format("[{}, {}]", num(lo), num(hi)),
-                   flag ? "  too few to rank" : "");
+                   std::string(flag ? "  too few to rank" : "") +
+                       (k < s.class_bias.size() ? bias_note(s.class_bias[k], lo, hi, false) : ""));
     }
     print_unseen_classes(s, unseen);
     if (few) print_too_few_note();
@@ -173,7 +174,8 @@ void print_exceed_table(const Summary& s) {
         const bool flag = too_few_to_rank(x.exceed, x.n);
         few = few || flag;
         fmt::print("{:<28} {:>8} {:>8} {:>12} {:>27}{}\n", "P(" + x.output + " > " + x.limit + ")", x.exceed, x.n,
-                   num(x.probability), fmt::format("[{}, {}]", num(x.lo), num(x.hi)), flag ? "  too few to rank" : "");
+                   num(x.probability), fmt::format("[{}, {}]", num(x.lo), num(x.hi)),
+                   std::string(flag ? "  too few to rank" : "") + bias_note(x.bias, x.lo, x.hi, false));
     }
     if (few) print_too_few_note();
     // A limit with a unit was compared with each sample's value in SI by the run (issue 15).
@@ -192,15 +194,20 @@ void print_scalar_table(const Summary& s, bool all) {
     for (const auto& x : s.scalars) {
         if (!all && is_work_counter(x.name)) continue;
         if (x.ci_method != "student_t") fractions.push_back(x.name);
-        fmt::print("{:<16}{} {:>8} {:>12} {:>12} {:>27} {:>12} {:>12} {:>12}\n", x.name,
+        fmt::print("{:<16}{} {:>8} {:>12} {:>12} {:>27} {:>12} {:>12} {:>12}{}\n", x.name,
                    u ? fmt::format(" {:<6}", x.unit.empty() ? "1" : x.unit) : "", x.n_valid, num(x.mean), num(x.std),
                    fmt::format("[{}, {}]", num(x.ci_lo), num(x.ci_hi)), num(quantile_at(x, 0.05)), num(quantile_at(x, 0.5)),
-                   num(quantile_at(x, 0.95)));
+                   num(quantile_at(x, 0.95)), bias_note(x.bias, x.ci_lo, x.ci_hi, !x.unit.empty()));
     }
     fmt::print("(mean 95% CI: Student t{}; q05, median, q95: sample quantiles{})\n",
                fractions.empty() ? std::string()
                                  : ", clipped to [0, 1] for the fractions (" + join(fractions) + "), which cannot leave it",
                all ? std::string() : "; solver work (cost) with --all");
+    if (s.accuracy_pilot_rows > 0)
+        fmt::print("(solver bias: the larger end of the bias interval of the run's setting against the tight reference, "
+                   "from its accuracy pilot of {} rows (/run/accuracy, docs/result-file.md), and its share of the "
+                   "interval's half-width)\n",
+                   s.accuracy_pilot_rows);
     fmt::print("\n");
 }
 

@@ -25,6 +25,7 @@
 #include "tribomc/ensemble/dataset_docs.hpp"
 #include "tribomc/ensemble/events.hpp"
 #include "tribomc/ensemble/postpass.hpp"
+#include "tribomc/ensemble/run_accuracy.hpp"
 #include "tribomc/ensemble/preflight.hpp"
 #include "tribomc/io/physical_h5.hpp"
 #include "tribomc/io/physical_io.hpp"
@@ -568,6 +569,7 @@ void finish_file(const std::string& path, const std::string& out, const Layout& 
         std::this_thread::sleep_for(std::chrono::duration<double>(std::atof(pause)));
     }
     io::unlink(f, "summary");
+    io::unlink(f, "run/accuracy");
     std::vector<SummaryEntry> e;
     auto scalar = [&](const std::string& p, double v) { e.push_back(SummaryEntry::doubles(p, {v}, {0})); };
     auto vec = [&](const std::string& p, std::vector<double> d, std::vector<hsize_t> shape = {}) {
@@ -1111,6 +1113,13 @@ RunReport run_ensemble(MPI_Comm comm, const RunOptions& o) {
     }
     MPI_Gatherv(packed.data(), len, MPI_CHAR, gathered.data(), lens.data(), displs.data(), MPI_CHAR, 0, comm);
     std::vector<char>().swap(packed);  // memory: the series bands are held twice at most (preflight.hpp)
+    // /run/accuracy (run_accuracy.hpp): collective; with solver.accuracy_pilot the pilot rows are
+    // solved again at the run's setting and the tight one, so the samples stay as they are.
+    const double t_accuracy = MPI_Wtime();
+    const std::vector<SummaryEntry> accuracy = run_accuracy_entries(comm, scene, sampler);
+    if (rank == 0 && !o.quiet && scene.problem.solver.accuracy_pilot > 0)
+        std::fprintf(stderr, "tribomc run: accuracy pilot: %lld rows at this setting and the tight one in %.3g s\n",
+                     static_cast<long long>(scene.problem.solver.accuracy_pilot), MPI_Wtime() - t_accuracy);
     MPI_Barrier(comm);  // every read-only handle is closed before rank 0 opens the file to write
 
     if (rank == 0) {
@@ -1122,6 +1131,7 @@ RunReport run_ensemble(MPI_Comm comm, const RunOptions& o) {
                 post.insert(post.end(), std::make_move_iterator(es.begin()), std::make_move_iterator(es.end()));
             }
             std::vector<char>().swap(gathered);
+            post.insert(post.end(), accuracy.begin(), accuracy.end());
             if (monitor) {
                 const auto conv = monitor->entries();
                 post.insert(post.end(), conv.begin(), conv.end());

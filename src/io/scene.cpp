@@ -336,6 +336,12 @@ void check_design(Scene& s, const toml::table& root) {
         throw ConfigError(key, value, fmt::format("at most {} runs in total", kMaxRuns),
                           fmt::format("design.kind = {} with {} inputs gives {} runs", kind, dim, runs));
     }
+    // solver.accuracy_pilot (docs/result-file.md "/run/accuracy"): paired differences need two rows,
+    // and the pilot is the design's first rows.
+    if (const long pilot = s.problem.solver.accuracy_pilot; pilot != 0 && (pilot < 2 || pilot > runs))
+        throw ConfigError("solver.accuracy_pilot", std::to_string(pilot),
+                          fmt::format("0 (off), or 2 <= accuracy_pilot <= {} (the design's rows)", runs),
+                          pilot < 2 ? "a pilot needs at least 2 rows" : "more rows than the design has");
     if (s.correlation && !takes_correlation(d.kind))
         throw ConfigError("correlation", "[correlation]", "design.kind = \"mc\", \"lhs\" or \"sobol\" with a [correlation]",
                           "a rank correlation is not possible with design.kind = " + kind);

@@ -459,6 +459,9 @@ const std::vector<Key<SolverOptions>>& solver_keys() {
                     "events per unit tau (windows of length 1) before the sample ends as failed"),
         solver_int_key<S>("max_steps", [](S& o) -> long& { return o.max_steps; },
                    "integrator steps per sample before the sample ends as failed"),
+        solver_int_key<S>("accuracy_pilot", [](S& o) -> long& { return o.accuracy_pilot; },
+                          "tribomc run: 0 off, else N >= 2 design rows solved again at this setting and at the tight "
+                          "reference; their solver bias is stored in /run/accuracy and shown by summary"),
         real_key<S>("chatter_speed", [](S& o) -> double& { return o.chatter_speed; }, solver_range("chatter_speed"),
                     "rebound speed below which impacts at a stop are summed as a chatter sequence (<= 1e-4 keeps results "
                     "independent of it)"),

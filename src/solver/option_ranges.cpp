@@ -43,6 +43,8 @@ const std::vector<OptionRange> kRanges = {
     {"max_events", 1, kInf, false, false, true, false, [](const S& o) { return double(o.max_events); }},
     {"max_event_rate", 0.0, kInf, true, false, false, false, [](const S& o) { return o.max_event_rate; }},
     {"max_steps", 1, kInf, false, false, true, false, [](const S& o) { return double(o.max_steps); }},
+    // The design-dependent bound (N = 0 or 2 <= N <= the design's rows): io/scene.cpp check_design.
+    {"accuracy_pilot", 0, kInf, false, false, true, false, [](const S& o) { return double(o.accuracy_pilot); }},
     {"chatter_speed", 0.0, 1.0, true, true, false, false, [](const S& o) { return o.chatter_speed; }},
     // NaN (unset) means 100·max h_U (docs/runaway.md §4); validate() lets it pass.
     {"p_runaway", 0.0, kInf, true, false, false, true, [](const S& o) { return o.p_runaway; }},

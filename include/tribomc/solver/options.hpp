@@ -72,6 +72,10 @@ struct SolverOptions {
     long max_events = 2'000'000;     // events per sample
     double max_event_rate = 1e7;     // events per unit τ, averaged over windows of length 1
     long max_steps = 50'000'000;     // integrator steps per sample
+    /// `tribomc run` only (issue 16 item 5, docs/result-file.md "/run/accuracy"): 0 off, else the
+    /// first N design rows are solved again at this setting and at the tight reference to bound
+    /// the run's own solver bias. Never read by the solver itself.
+    long accuracy_pilot = 0;
     /// Rebound speed below which an impact sequence at a stop is treated as a geometric
     /// accumulation (chatter): the remaining infinitely many impacts are summed in closed form
     /// (to second order in the rebound speed) and the bush rests at the stop from the limit time.
