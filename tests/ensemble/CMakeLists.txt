@@ -172,3 +172,10 @@ add_test(NAME "ensemble: mean_ci of a design with replicates is the t-interval o
                  ${CMAKE_CURRENT_BINARY_DIR}/replicate_ci)
 set_tests_properties("ensemble: mean_ci of a design with replicates is the t-interval over the replicate means (numpy)"
                      PROPERTIES ENVIRONMENT "${TRIBOMC_TEST_ENV}" TIMEOUT 120)
+
+# solver.accuracy_pilot (issue 16 item 5; docs/result-file.md "/run/accuracy"): /samples unchanged,
+# /run/accuracy against work-precision --ensemble's CSV and numpy on its pilot.csv, summary's line.
+add_test(NAME "run accuracy pilot: /run/accuracy equals work-precision --ensemble's row, samples unchanged, summary prints the bias"
+         COMMAND ${_py3} ${CMAKE_CURRENT_SOURCE_DIR}/check_run_accuracy.py $<TARGET_FILE:tribomc> ${CMAKE_CURRENT_BINARY_DIR}/run_accuracy)
+set_tests_properties("run accuracy pilot: /run/accuracy equals work-precision --ensemble's row, samples unchanged, summary prints the bias"
+                     PROPERTIES ENVIRONMENT "${TRIBOMC_TEST_ENV}" TIMEOUT 180 LABELS "ensemble;mpi")
