@@ -338,6 +338,15 @@ void check_design(Scene& s, const toml::table& root) {
     }
     // solver.accuracy_pilot (docs/result-file.md "/run/accuracy"): paired differences need two rows,
     // and the pilot is the design's first rows.
+    // The pilot compares settings of the bush model's solver over the uncertain inputs
+    // (work-precision --ensemble refuses the same scenes), so a test model or a scene without
+    // uncertain inputs is refused here, before any sample runs.
+    if (const long pilot = s.problem.solver.accuracy_pilot;
+        pilot != 0 && (s.problem.params.kind != ModelKind::Bush || s.uncertain.empty()))
+        throw ConfigError("solver.accuracy_pilot", std::to_string(pilot),
+                          "0 (off) unless the scene is of the bush model with at least one [uncertain.NAME] input",
+                          s.uncertain.empty() ? "the scene has no uncertain inputs, so no ensemble to estimate a bias on"
+                                              : "a test model has no solver settings to compare");
     if (const long pilot = s.problem.solver.accuracy_pilot; pilot != 0 && (pilot < 2 || pilot > runs))
         throw ConfigError("solver.accuracy_pilot", std::to_string(pilot),
                           fmt::format("0 (off), or 2 <= accuracy_pilot <= {} (the design's rows)", runs),

@@ -117,6 +117,8 @@ CASES = [
     ("check", "k out of range", ["T", "check", "range.toml"], ["model.k = 1.5", "0 <= k <= 1"]),
     ("check", "contradictory effects", ["T", "check", "effects.toml"],
      ["effects.heat = false", "contradicts [uncertain.gamma1]"]),
+    ("check", "solver.accuracy_pilot on a test model", ["T", "check", "ishigami.toml", "--set", "solver.accuracy_pilot=4"],
+     ["solver.accuracy_pilot = 4", "bush model", "a test model has no solver settings to compare"]),
     ("check", "lognormal sigma <= 0", ["T", "check", "lognormal.toml"], ["uncertain.k.sigma = 0", "sigma > 0"]),
     ("check", "truncnormal bounds inverted", ["T", "check", "truncnormal.toml"],
      ["uncertain.eps.upper = 0.01", "upper > lower = 0.02"]),
