@@ -7,6 +7,7 @@
 
 #include "tribomc/ensemble/motion_summary.hpp"
 #include "tribomc/ensemble/preflight.hpp"
+#include "tribomc/ensemble/run_accuracy.hpp"
 #include "tribomc/ensemble/sensitivity_pass.hpp"
 #include "tribomc/io/physical_io.hpp"
 #include "tribomc/model/errors.hpp"
@@ -335,6 +336,23 @@ void sensitivity_part(Builder& b, const io::Scene& s, const Layout& L, const Pil
 
 }  // namespace
 
+// /run/accuracy (run_accuracy.hpp): the effective [solver] settings always; with a pilot, one row
+// per statistic, estimated as every scalar's mean and quantiles, its exceedances and the classes.
+void accuracy_part(Builder& b, const io::Scene& s, const Layout& L) {
+    b.part = Part::Summary;
+    b.strings("run/accuracy/settings", effective_solver_settings(s));
+    if (s.problem.solver.accuracy_pilot <= 0) return;
+    std::size_t S = L.scalars.size() * (1 + uq::default_quantile_levels().size()) + solver::kOrbitClassCount;
+    for (const auto& [name, limits] : s.problem.outputs.exceed) S += limits.size();
+    b.strings("run/accuracy/statistic", std::vector<std::string>(S, "q0.05(theta_final)"));
+    for (const char* c : {"bias", "bias_ci_low", "bias_ci_high", "halfwidth"}) b.f64(std::string("run/accuracy/") + c, S);
+    b.i64("run/accuracy/no_flips", S);
+    b.strings("run/accuracy/reference", std::vector<std::string>(5, "solver.heat_step=collocation"));
+    b.i64("run/accuracy/pilot_rows", 1);
+    for (const char* c : {"rank_seconds", "failure_rate", "class_change_rate"})
+        b.f64(std::string("run/accuracy/") + c, 1);
+}
+
 std::vector<FinishDataset> finish_datasets(const io::Scene& s, const Layout& L, const Pilot* p, bool events_at_cap) {
     Builder b;
     design_part(b, s, L);
@@ -343,6 +361,7 @@ std::vector<FinishDataset> finish_datasets(const io::Scene& s, const Layout& L, 
     summary_part(b, s, L, p);
     motion_part(b, s, L);
     sensitivity_part(b, s, L, p);
+    accuracy_part(b, s, L);
     return std::move(b.v);
 }
 
