@@ -17,6 +17,7 @@ import os
 import re
 import subprocess
 import sys
+import tomllib
 
 import h5py
 import numpy as np
@@ -86,7 +87,9 @@ def main():
         check("units" in ds.attrs and "description" in ds.attrs and len(ds.attrs["description"]) > 0,
               f"/run/accuracy/{name} has units and a description")
     settings = strs(g["settings"])
-    check("solver.modes=10" in settings and 'solver.tail="quasistatic"' in settings
+    with open(SCENE, "rb") as fh:
+        solver = tomllib.load(fh)["solver"]
+    check(f"solver.modes={solver['modes']}" in settings and f'solver.tail="{solver["tail"]}"' in settings
           and f"solver.accuracy_pilot={PILOT}" in settings, "settings: the scene's effective [solver] values")
     check(int(g["pilot_rows"][()]) == PILOT, "pilot_rows = 40")
     check(float(g["rank_seconds"][()]) > 0, "rank_seconds > 0")
