@@ -156,6 +156,9 @@ foreach(mode sizes refuse allow-large reads memory)
                    ${CMAKE_CURRENT_BINARY_DIR}/preflight_${mode} ${mode})
   set_tests_properties("preflight: ${_pf_${mode}}" PROPERTIES ENVIRONMENT "${TRIBOMC_TEST_ENV}" TIMEOUT 300 LABELS mpi)
 endforeach()
+# The memory bound is measured on the release build; AddressSanitizer's shadow memory and
+# quarantine double a rank's RSS (414 MB against 198 MB), so the sanitizer build skips it.
+set_tests_properties("preflight: ${_pf_memory}" PROPERTIES LABELS "mpi;asan-skip")
 
 # tribomc summary answers first (docs/sensitivity.md "Reading the summary"): layout, bounded
 # intervals, the too-few flag, the one sensitivity table, indices outside [0, 1], Spearman/PRCC.

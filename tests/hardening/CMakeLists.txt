@@ -17,8 +17,10 @@ foreach(group check solve run estimate summary work-precision)
   add_test(NAME "hardening: bad input to tribomc ${group} exits 2 with one line naming key, value and allowed"
            COMMAND ${_py} ${CMAKE_CURRENT_SOURCE_DIR}/cli_bad_input.py $<TARGET_FILE:tribomc>
                    ${CMAKE_CURRENT_BINARY_DIR}/bad_${group} ${group})
+  # 900 s: about a hundred runs of tribomc each; under AddressSanitizer on a loaded 2-core machine
+  # the run group passed 300 s.
   set_tests_properties("hardening: bad input to tribomc ${group} exits 2 with one line naming key, value and allowed"
-                       PROPERTIES ENVIRONMENT "${TRIBOMC_TEST_ENV}" TIMEOUT 300 LABELS "hardening;cli")
+                       PROPERTIES ENVIRONMENT "${TRIBOMC_TEST_ENV}" TIMEOUT 900 LABELS "hardening;cli")
 endforeach()
 
 # Numerical guards: no NaN or inf under /summary or /sensitivity of an ensemble with failed
