@@ -29,7 +29,7 @@ add_test(NAME "ensemble: a 2-rank run killed with SIGKILL resumes to a bit-ident
                  ${CMAKE_CURRENT_SOURCE_DIR}/scenes/kill.toml ${CMAKE_CURRENT_BINARY_DIR}/kill 0.3)
 set_tests_properties("ensemble: identical /inputs and /samples on 1, 2 and 3 ranks"
                      "ensemble: a 2-rank run killed with SIGKILL resumes to a bit-identical file"
-                     PROPERTIES ENVIRONMENT "${TRIBOMC_TEST_ENV}" TIMEOUT 120)
+                     PROPERTIES ENVIRONMENT "${TRIBOMC_TEST_ENV}" TIMEOUT 300)
 # The same with per-sample event logs (/events): a small cap so some logs are cut and counted.
 add_test(NAME "ensemble: identical /events on 1, 2 and 3 ranks (outputs.events on, cap 25)"
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/repro.sh $<TARGET_FILE:tribomc>
@@ -64,7 +64,7 @@ set_tests_properties("ensemble: identical /events on 1, 2 and 3 ranks (outputs.e
                      "ensemble: a run with events killed with SIGKILL, its staging cut, resumes to a bit-identical file"
                      "ensemble: solve --sample replays three rows bit for bit with their /events (mechanics)"
                      "ensemble: solve --sample replays three rows bit for bit with their /events (heat and wear)"
-                     PROPERTIES ENVIRONMENT "${TRIBOMC_TEST_ENV}" TIMEOUT 120)
+                     PROPERTIES ENVIRONMENT "${TRIBOMC_TEST_ENV}" TIMEOUT 300)
 add_test(NAME "ensemble: failed samples are stored with reasons, counted as failed, exit 3"
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/failures.sh $<TARGET_FILE:tribomc>
                  ${CMAKE_CURRENT_SOURCE_DIR}/scenes/repro.toml ${CMAKE_CURRENT_BINARY_DIR}/failures)

@@ -5,7 +5,8 @@ add_test(NAME "physical: a [physical] ensemble on 2 ranks stores SI inputs, mapp
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_physical.py $<TARGET_FILE:tribomc> ${CMAKE_SOURCE_DIR}
                  ${CMAKE_CURRENT_BINARY_DIR}/physical)
 set_tests_properties("physical: a [physical] ensemble on 2 ranks stores SI inputs, mapped inputs and scales; summary and report convert each sample with its own scales"
-                     PROPERTIES ENVIRONMENT "${TRIBOMC_TEST_ENV}" TIMEOUT 90)
+                     PROPERTIES ENVIRONMENT "${TRIBOMC_TEST_ENV}" TIMEOUT 400)
+# 400 s: 15 s in the release build, past 90 s under AddressSanitizer (CI, 2026-12-25).
 
 # SI in and out (issue 15; tests/ensemble/check_si.py): exceedance limits with units equal the
 # fraction of /samples x the stored per-sample scale above them, the exceedance indicator's
