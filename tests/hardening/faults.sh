@@ -105,10 +105,11 @@ vanished)
   # so the run is still going when the folder goes, however fast the machine.
   TRIBOMC_TEST_SLOW_RANK0=4 mpirun -q -n 2 -x TRIBOMC_TEST_SLOW_RANK0 "$bin" run "$scene" --out out/v.h5 --quiet 2>err.txt &
   pid=$!
-  # Remove the folder once the file exists and rows are being written: the run writes
-  # out/v.h5.tmp until its final phase renames it. Up to 60 s: the pre-flight comes first, and under
-  # AddressSanitizer on a loaded machine it took more than the 10 s waited before.
-  for _ in $(seq 1 1200); do { [ -e out/v.h5.tmp ] || [ -e out/v.h5 ]; } && break; sleep 0.05; done
+  # Remove the folder once the file exists and rows are being written: the run creates
+  # out/v.h5.tmp and renames it to out/v.h5 before the first row (src/ensemble/result_file.cpp), so
+  # out/v.h5 is the sign. Up to 60 s: the pre-flight comes first, and under AddressSanitizer on a
+  # loaded machine it took more than the 10 s waited before.
+  for _ in $(seq 1 1200); do [ -e out/v.h5 ] && break; sleep 0.05; done
   sleep 0.5
   rm -rf out
   gone=$(date +%s.%N)
