@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "summary_data.hpp"
+#include "tribomc/ensemble/ensemble_precision.hpp"
 #include "tribomc/io/h5.hpp"
 #include "tribomc/io/h5_read.hpp"
 
@@ -44,11 +45,11 @@ void load_accuracy(std::int64_t file, Summary& s) {
         b.no_flips = i < no_flips.size() && no_flips[i] != 0;
     }
     if (io::exists(f, "run/accuracy/pilot_rows")) s.accuracy_pilot_rows = io::read_int64s(f, "run/accuracy/pilot_rows").at(0);
-    for (auto& x : s.scalars) x.bias = against(bound, "mean(" + x.name + ")", x.ci_lo, x.ci_hi);
-    for (auto& x : s.exceed) x.bias = against(bound, "P(" + x.output + " > " + x.limit + ")", x.lo, x.hi);
+    for (auto& x : s.scalars) x.bias = against(bound, ensemble::mean_statistic(x.name), x.ci_lo, x.ci_hi);
+    for (auto& x : s.exceed) x.bias = against(bound, ensemble::exceed_statistic(x.output, x.limit), x.lo, x.hi);
     s.class_bias.assign(s.classes.size(), SolverBias{});
     for (std::size_t k = 0; k < s.classes.size() && 2 * k + 1 < s.prob_ci.size(); ++k)
-        s.class_bias[k] = against(bound, "P(class=" + s.classes[k] + ")", s.prob_ci[2 * k], s.prob_ci[2 * k + 1]);
+        s.class_bias[k] = against(bound, ensemble::class_statistic(s.classes[k]), s.prob_ci[2 * k], s.prob_ci[2 * k + 1]);
 }
 
 std::string bias_note(const SolverBias& b, double lo, double hi, bool converted) {

@@ -72,7 +72,7 @@ void scalar_stats(Ctx& cx, const io::Scene& scene, std::size_t c, const std::str
     }
     if (ref_all.size() < 2) return;  // not reported: (almost) never defined
     if (mismatch) cx.indicator("P(" + name + " defined)", fa, fb);
-    cx.add("mean(" + name + ")", uq::paired_mean_bias(a, b), uq::mean_halfwidth(ref_all, cx.n_full));
+    cx.add(mean_statistic(name), uq::paired_mean_bias(a, b), uq::mean_halfwidth(ref_all, cx.n_full));
     const std::vector<double>& lv = uq::default_quantile_levels();
     const std::vector<uq::Bias> qb = uq::paired_quantile_bias(a, b, lv);
     // At an atom of the distribution (p_final = 0 of lost contact, an integer count) the
@@ -93,7 +93,7 @@ void scalar_stats(Ctx& cx, const io::Scene& scene, std::size_t c, const std::str
             ia.push_back(a[i] > lim.value);
             ib.push_back(b[i] > lim.value);
         }
-        cx.indicator("P(" + name + " > " + lim.text + ")", ia, ib);
+        cx.indicator(exceed_statistic(name, lim.text), ia, ib);
     }
 }
 
@@ -107,7 +107,7 @@ void class_stats(Ctx& cx, const PilotSolves& t, const PilotSolves& r, const std:
                 b.push_back(r.cls[k] == c);
                 seen = seen || a.back() || b.back();
             }
-        if (seen) cx.indicator(std::string("P(class=") + solver::to_string(static_cast<solver::OrbitClass>(c)) + ")", a, b);
+        if (seen) cx.indicator(class_statistic(solver::to_string(static_cast<solver::OrbitClass>(c))), a, b);
     }
 }
 

@@ -51,6 +51,14 @@ struct PilotSolves {
 /// Solve `rows` of `scene` (already at the setting) on the ranks of `comm`. Collective.
 PilotSolves solve_pilot(MPI_Comm comm, const io::Scene& scene, const std::vector<std::int64_t>& rows);
 
+/// The statistic names of ensemble_precision.csv and /run/accuracy/statistic, which `summary`
+/// looks up beside its intervals: built here only, so writer and reader cannot drift apart.
+inline std::string mean_statistic(const std::string& scalar) { return "mean(" + scalar + ")"; }
+inline std::string exceed_statistic(const std::string& output, const std::string& limit_text) {
+    return "P(" + output + " > " + limit_text + ")";
+}
+inline std::string class_statistic(const std::string& cls) { return "P(class=" + cls + ")"; }
+
 /// One line of DIR/ensemble_precision.csv.
 struct PrecisionRow {
     std::string setting, statistic;
