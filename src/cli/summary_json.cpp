@@ -91,8 +91,14 @@ void write_sensitivity_table_json(io::JsonWriter& w, const Summary& s, bool all)
 }
 
 // "solver_bias": {bound, of_halfwidth} from /run/accuracy (summary_accuracy.cpp), when the file has it.
+void write_bias_object(io::JsonWriter& w, const SolverBias& b) {
+    w.begin_object().field("bound", b.bound).field("of_halfwidth", b.ratio).field("no_flips", b.no_flips).end_object();
+}
+
 void write_bias_json(io::JsonWriter& w, const SolverBias& b) {
-    if (b.present()) w.key("solver_bias").begin_object().field("bound", b.bound).field("of_halfwidth", b.ratio).field("no_flips", b.no_flips).end_object();
+    if (!b.present()) return;
+    w.key("solver_bias");
+    write_bias_object(w, b);
 }
 
 // "scalars": the statistics of each scalar, with the interval method.
@@ -126,7 +132,7 @@ void write_orbit_json(io::JsonWriter& w, const Summary& s) {
         if (s.accuracy_pilot_rows > 0) {
             w.key("solver_bias").begin_array();
             for (const SolverBias& b : s.class_bias) {
-                if (b.present()) w.begin_object().field("bound", b.bound).field("of_halfwidth", b.ratio).field("no_flips", b.no_flips).end_object();
+                if (b.present()) write_bias_object(w, b);
                 else w.null();
             }
             w.end_array();
